@@ -11,8 +11,12 @@ doc/img/rbc_stretch.png.
                          whole curve with a 100x looser force tolerance)
   run.py --resolutions   162 / 642 / 2562 vertices: diameters at the largest force, wall time
   run.py --sensitivity   what sets D_T: k_v x10, k_c / 100, Fedosov's uniform theta0, 3% contact
+  run.py --discretisation  the same cell pulled in 7 directions relative to its mesh (0-18 deg),
+                         and meshes smoothed 0 and 100 sweeps: the spread of the diameters that
+                         the mesh alone causes, force by force
 """
 import argparse
+import concurrent.futures
 import csv
 import datetime
 import glob
@@ -144,6 +148,9 @@ def main():
     ap.add_argument("--check", action="store_true", help="convergence checks")
     ap.add_argument("--resolutions", action="store_true", help="162 / 642 / 2562 vertices")
     ap.add_argument("--sensitivity", action="store_true", help="k_v, k_c, theta0, contact size")
+    ap.add_argument("--discretisation", action="store_true",
+                    help="pull directions 0-18 deg and mesh smoothing 0 / 100 sweeps")
+    ap.add_argument("--jobs", type=int, default=2, help="LAMMPS runs at once in --discretisation")
     ap.add_argument("--plot-only", action="store_true",
                     help="redraw the figure from the logs in this directory, run nothing")
     ap.add_argument("--png", default=os.path.join(root, "doc", "img", "rbc_stretch.png"))
@@ -214,6 +221,9 @@ def main():
     if a.sensitivity:
         sensitivity(a, sim, exp)
 
+    if a.discretisation:
+        discretisation(a, sim, exp)
+
     if not a.resolutions:
         # the other resolutions from the logs of the last --resolutions run, if any
         for n in (162, 2562):
@@ -263,6 +273,66 @@ def sensitivity(a, sim, exp):
         s, w, _ = run(a, "rbc.mol", "sens", forces=forces, log=False, **kw)
         print(f"{name:>34} " + " ".join(f"{s['DA'][i]:6.3f}/{s['DT'][i]:6.3f} " for i in range(len(forces))),
               flush=True)
+
+
+def discretisation(a, sim, exp):
+    """How much of the comparison is the mesh: the same cell pulled along 7 directions relative
+    to its triangulation, and the cell meshed with 0 and 100 tangential smoothing sweeps instead
+    of 20. Seen along its axis the mesh repeats every 36 degrees and is mirror-symmetric about 0
+    and 18 (checked: rot -6, -12, -18 give the diameters of 6, 12, 18 to all printed digits), so
+    0-18 degrees are all the distinct directions."""
+    tmp = tempfile.mkdtemp()
+    rots = [0, 3, 6, 9, 12, 15, 18]
+    jobs = [(f"rotate {r}", dict(extra=[("rot", r)])) for r in rots if r != 0]
+    for sweeps in (0, 100):
+        mol = os.path.join(tmp, f"rbc_s{sweeps}.mol")
+        r = subprocess.run([a.rbc_mesh, "--nv", str(a.nv), "--smooth", str(sweeps), "--out", mol],
+                           check=True, stdout=subprocess.PIPE, text=True)
+        spread = next(l for l in r.stdout.splitlines() if l.strip().startswith("edge ")).split("(")[1]
+        jobs.append((f"{sweeps} smoothing sweeps (edge std {spread.split('%')[0]}%)",
+                     dict(mol=mol)))
+    print(f"\ndiscretisation study: {len(jobs)} more runs of the force sweep, {a.jobs} at a time",
+          flush=True)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        futs = [(name, ex.submit(run, a, kw.pop("mol", "rbc.mol"), "disc", log=False, **kw))
+                for name, kw in jobs]
+        res = {"rotate 0": sim}
+        res.update({name: f.result()[0] for name, f in futs})
+    f = sim["F_pN"]
+    ex_i = [int(np.argmin(abs(exp["force_pN"] - x))) for x in f]
+    # direction average: the 7 directions sample 0-18 degrees evenly, so trapezoid weights
+    w = np.array([0.5, 1, 1, 1, 1, 1, 0.5]) / 6.0
+    rot = {k: np.array([res[f"rotate {r}"][k] for r in rots]) for k in ("DA", "DT")}
+    mean = {k: w @ rot[k] for k in rot}
+    smooth = [n for n, _ in jobs if "smoothing" in n]
+    print(f"\n{'F (pN)':>7} | {'D_A over directions':>26} {'exp range':>15} | "
+          f"{'D_T over directions':>26} {'exp range':>15} | D_T, " + ", ".join(smooth))
+    print(f"{'':>7} | {'min':>8} {'mean':>8} {'max':>8} {'':>15} | {'min':>8} {'mean':>8} {'max':>8}")
+    out = {n: 0 for n in res}
+    out_mean = 0
+    rows = []
+    for i, j in enumerate(ex_i):
+        line = f"{f[i]:7.1f} |"
+        for k in ("DA", "DT"):
+            lo, hi = exp[k + "_min_um"][j], exp[k + "_max_um"][j]
+            line += (f" {rot[k][:, i].min():8.3f} {mean[k][i]:8.3f} {rot[k][:, i].max():8.3f} "
+                     f"[{lo:6.3f}, {hi:6.3f}] |")
+            out_mean += not lo <= mean[k][i] <= hi
+            for n in res:
+                out[n] += not lo <= res[n][k][i] <= hi
+        line += " " + ", ".join(f"{res[n]['DT'][i]:.3f}" for n in smooth)
+        print(line)
+        rows.append([f[i]] + [v for k in ("DA", "DT") for v in (rot[k][:, i].min(), mean[k][i],
+                                                                  rot[k][:, i].max())] +
+                    [res[n]["DT"][i] for n in smooth])
+    print("points outside the experimental range (of 26): " +
+          ", ".join(f"{n}: {out[n]}" for n in res) + f"; direction average: {out_mean}")
+    with open(os.path.join(here, "discretisation.csv"), "w") as fh:
+        fh.write("# examples/rbc_stretch/run.py --discretisation: diameters (um) over pull directions "
+                 "0-18 deg (min, trapezoid mean, max), and D_T of meshes smoothed 0 / 100 sweeps\n")
+        fh.write("F_pN,DA_min,DA_mean,DA_max,DT_min,DT_mean,DT_max,DT_smooth0,DT_smooth100\n")
+        for r in rows:
+            fh.write(",".join(f"{v:.5g}" for v in r) + "\n")
 
 
 if __name__ == "__main__":

@@ -5,6 +5,9 @@ paper's resolution (642 vertices), on fewer forces than the example:
 * axial and transverse diameters within the experimental range at 16, 47.2, 108.9, 192.7 pN;
 * the state at 192.7 pN reached from rest equals the one reached by loading step by step (one
   elastic minimum, no hysteresis) and is a minimum (force residual below tolerance);
+* mirror symmetry: seen along its axis the mesh is mirror-symmetric about the pull direction of
+  the example (rot 0), so the cell turned 6 degrees either way gives the same diameters, which
+  differ from those at rot 0 (the turn reaches the model);
 * exact scaling of the model: with every modulus (mu0, k_c, k_d, k_a, k_v) and the force doubled
   the shape is unchanged, and it does not depend on the temperature (the WLC persistence length
   is mapped from mu0, so kB T cancels out of the T = 0 mechanics)."""
@@ -91,6 +94,13 @@ tc = stretch("cold", [47.2], pot=scaled_pot("rbc_200K.micro", temp=200.0))[0]
 ref = r[2]
 dsc = max(abs(sc[k] - ref[k]) for k in ("DA", "DT", "H"))
 dtc = max(abs(tc[k] - ref[k]) for k in ("DA", "DT", "H"))
+mp = stretch("rot_plus6", [47.2], extra="variable rot index 6\n")[0]
+mm = stretch("rot_minus6", [47.2], extra="variable rot index -6\n")[0]
+dm = max(abs(mp[k] - mm[k]) for k in ("DA", "DT", "H"))
+ck.check(dm < 1e-4, f"47.2 pN turned +6 and -6 degrees: diameters differ by {dm:.1e} um")
+d6 = abs(mp["DA"] - ref["DA"])
+ck.check(d6 > 1e-2, f"47.2 pN turned 6 degrees: D_A {mp['DA']:.4f} differs from rot 0's "
+         f"{ref['DA']:.4f} by {d6:.3f} um")
 ck.check(dsc < 1e-3, f"moduli x2 at 94.4 pN = healthy at 47.2 pN: largest difference {dsc:.1e} um")
 ck.check(dtc < 1e-3, f"200 K instead of 310 K at 47.2 pN: largest difference {dtc:.1e} um")
 ck.finish()
