@@ -184,10 +184,13 @@ void BondWlcPow::check_range(const mb::WlcPow &b, double r, int i, int j, int ty
   if (r <= 0.0)
     error->one(FLERR, "Bond wlc/pow: bond {}-{} (type {}) collapsed to zero length at step {}",
                atom->tag[i], atom->tag[j], type, update->ntimestep);
-  error->one(FLERR,
-             "Bond wlc/pow: bond {}-{} (type {}) reached l = {:.6g} >= l_max = {:.6g} at step {}: "
-             "the time step is too large for the membrane, or the load on it",
-             atom->tag[i], atom->tag[j], type, r, b.l_max, update->ntimestep);
+  // a minimizer's step is bounded by min_modify dmax, not by the time step: say which one
+  const char *why = update->whichflag == 2
+      ? "the minimizer's steps are too long for the membrane (lower min_modify dmax), or the load "
+        "on it: apply a large force in increments"
+      : "the time step is too large for the membrane, or the load on it";
+  error->one(FLERR, "Bond wlc/pow: bond {}-{} (type {}) reached l = {:.6g} >= l_max = {:.6g} at step {}: {}",
+             atom->tag[i], atom->tag[j], type, r, b.l_max, update->ntimestep, why);
 }
 
 void BondWlcPow::compute(int eflag, int vflag)

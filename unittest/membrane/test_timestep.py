@@ -1,6 +1,6 @@
 """A time step too large for the membrane is reported, not a silent blow-up: the bond that
 reaches the WLC divergence l = l_max stops the run with an ERROR naming the bond, the length
-and the step, and no NaN is ever printed. At a stable step the same cell conserves energy."""
+and the step (and, in a minimization, points at min_modify dmax), and no NaN is ever printed. At a stable step the same cell conserves energy."""
 from mbtest import Checks, cell_input, make_mesh, parse_args, run_lammps, thermo
 
 a = parse_args()
@@ -16,6 +16,14 @@ for dt in (5.0, 20.0):
     ok = bool(err) and "Bond wlc/pow: bond " in err[0] and ">= l_max" in err[0] and " at step " in err[0]
     ck.check(ok, f"dt = {dt:g}: {err[0] if err else 'no ERROR; tail ' + out[-300:]!r}")
     ck.check("nan" not in out.lower(), f"dt = {dt:g}: no NaN in the output")
+
+# in a minimization the step is set by min_modify dmax, and the message says so
+out = run_lammps(a.lmp, a.workdir, BASE.replace("fix nve all nve\n", "") +
+                 "min_style fire\nmin_modify dmax 0.5\ntimestep 5.0\nminimize 0 1e-8 2000 4000\n",
+                 "min_dmax", expect_fail=True)
+err = [l for l in out.splitlines() if l.startswith("ERROR")]
+ck.check(bool(err) and ">= l_max" in err[0] and "min_modify dmax" in err[0],
+         f"minimize with dmax 0.5: {err[0] if err else 'no ERROR; tail ' + out[-300:]!r}")
 
 out = run_lammps(a.lmp, a.workdir, BASE + "timestep 0.25\nrun 2000\n", "dt0.25")
 t = thermo(out)[-1]
