@@ -11,6 +11,7 @@
 #include <string>
 
 using bloodlb::NPCorrelationInput;
+using bloodlb::paper_scene_si;
 
 static void usage()
 {
@@ -21,15 +22,7 @@ static void usage()
 
 int main(int argc, char **argv)
 {
-  NPCorrelationInput in;
-  // the paper's scene in SI: 100 nm NP, a2 = 2.9 um, 310 K, plasma 1.2 cP, G = 6.3 uN/m
-  in.a1 = 50e-9;
-  in.a2 = 2.9e-6;
-  in.T = 310.0;
-  in.kB = 1.380649e-23;
-  in.mu = 1.2e-3;
-  in.G = 6.3e-6;
-  in.time_unit_s = 1.0;
+  NPCorrelationInput in = paper_scene_si();
   bool strict = false, have_rate = false, have_phi = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

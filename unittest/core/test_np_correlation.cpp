@@ -21,23 +21,8 @@ using namespace bloodlb;
 namespace {
 constexpr double PI = 3.14159265358979323846;
 
-// the paper's scene in SI (formulas.md, README of the reference data)
-NPCorrelationInput scene_si(double rate, double phi)
-{
-  NPCorrelationInput in;
-  in.shear_rate = rate;
-  in.phi = phi;
-  in.a1 = 50e-9;
-  in.a2 = 2.9e-6;
-  in.T = 310.0;
-  in.kB = 1.380649e-23;
-  in.mu = 1.2e-3;
-  in.G = 6.3e-6;
-  in.time_unit_s = 1.0;
-  return in;
-}
-
-// the same in LAMMPS micro units (um, us, pg): kB in pg um^2/(us^2 K), mu in pg/(um us),
+// paper_scene_si written out again in LAMMPS micro units (um, us, pg), independently of it:
+// kB in pg um^2/(us^2 K), mu in pg/(um us),
 // G in pg/us^2, rate in 1/us
 NPCorrelationInput scene_micro(double rate_per_s, double phi)
 {
@@ -135,7 +120,7 @@ double half_ulp(const std::string &s)
 // Pe, Ca_G and a1/a2 columns for every row to their printed digits.
 TEST(NPCorrelation, SceneGroupsByHand)
 {
-  const auto r = np_correlation(scene_si(1000.0, 0.2));
+  const auto r = np_correlation(paper_scene_si(1000.0, 0.2));
   const double DB = 1.380649e-23 * 310.0 / (6.0 * PI * 1.2e-3 * 50e-9);
   EXPECT_NEAR(r.D_B, DB, 1e-15 * DB);
   EXPECT_NEAR(r.D_B * 1e12, 3.78, 0.005);    // um^2/s, as printed in formulas.md
@@ -143,7 +128,7 @@ TEST(NPCorrelation, SceneGroupsByHand)
   EXPECT_NEAR(r.Pe_tilde / r.Pe, (2.9e-6 / 50e-9) * (2.9e-6 / 50e-9), 1e-9);    // eq. Pemod
   EXPECT_NEAR(r.Ca_G, 1.2e-3 * 1000.0 * 2.9e-6 / 6.3e-6, 1e-15);
   for (const auto &f : public_rows()) {
-    const auto q = np_correlation(scene_si(std::stod(f[0]), std::stod(f[1])));
+    const auto q = np_correlation(paper_scene_si(std::stod(f[0]), std::stod(f[1])));
     EXPECT_NEAR(q.size_ratio, std::stod(f[2]), half_ulp(f[2]) * 1.0001) << "a1/a2, row " << f[0] << "," << f[1];
     // the 10^4 1/s rows print Pe = 6.60 for 6.606 (ten times the 1000 1/s value, 0.66):
     // allow 0.2% besides the last digit
@@ -156,7 +141,7 @@ TEST(NPCorrelation, SceneGroupsByHand)
 TEST(NPCorrelation, ValuesByHand)
 {
   // low: 100 1/s, phi = 0.3 -> 1 + C^l phi Pe~
-  auto r = np_correlation(scene_si(100.0, 0.3));
+  auto r = np_correlation(paper_scene_si(100.0, 0.3));
   ASSERT_EQ(r.branch, NPBranch::low);
   const double pt = r.Pe_tilde;
   EXPECT_DOUBLE_EQ(r.Dxx_B, 1.0 + 0.281 * 0.3 * pt);
@@ -164,7 +149,7 @@ TEST(NPCorrelation, ValuesByHand)
   EXPECT_DOUBLE_EQ(r.Dzz_B, 1.0 + 0.0241 * 0.3 * pt);
   EXPECT_EQ(r.Dxy_B, 0.0);
   // high: 1000 1/s, phi = 0.3
-  r = np_correlation(scene_si(1000.0, 0.3));
+  r = np_correlation(paper_scene_si(1000.0, 0.3));
   ASSERT_EQ(r.branch, NPBranch::high);
   const double ca = r.Ca_G, p = r.Pe_tilde;
   EXPECT_NEAR(r.Dxx_B, 1.0 + 2.86 * std::pow(0.3, ca + 0.945) * p * std::pow(ca, 0.8), 1e-12 * r.Dxx_B);
@@ -179,10 +164,10 @@ TEST(NPCorrelation, ValuesByHand)
 TEST(NPCorrelation, LowBranchLinearInPhiAndShear)
 {
   for (int c = 0; c < 3; ++c) {
-    const double base = resid(np_correlation(scene_si(20.0, 0.15)), c);
-    EXPECT_NEAR(resid(np_correlation(scene_si(20.0, 0.30)), c), 2.0 * base, 1e-12 * base);
-    EXPECT_NEAR(resid(np_correlation(scene_si(40.0, 0.15)), c), 2.0 * base, 1e-12 * base);
-    EXPECT_NEAR(resid(np_correlation(scene_si(80.0, 0.30)), c), 8.0 * base, 1e-12 * base);
+    const double base = resid(np_correlation(paper_scene_si(20.0, 0.15)), c);
+    EXPECT_NEAR(resid(np_correlation(paper_scene_si(20.0, 0.30)), c), 2.0 * base, 1e-12 * base);
+    EXPECT_NEAR(resid(np_correlation(paper_scene_si(40.0, 0.15)), c), 2.0 * base, 1e-12 * base);
+    EXPECT_NEAR(resid(np_correlation(paper_scene_si(80.0, 0.30)), c), 8.0 * base, 1e-12 * base);
   }
 }
 
@@ -191,7 +176,7 @@ TEST(NPCorrelation, LowBranchLinearInPhiAndShear)
 TEST(NPCorrelation, DimensionalResidIndependentOfNPSize)
 {
   for (double rate : {30.0, 1000.0}) {
-    auto in = scene_si(rate, 0.3);
+    auto in = paper_scene_si(rate, 0.3);
     const auto r0 = np_correlation(in);
     in.a1 = 200e-9;
     const auto r1 = np_correlation(in);
@@ -206,7 +191,7 @@ TEST(NPCorrelation, DimensionalResidIndependentOfNPSize)
 // Fixed Ca_G (G scaled with the shear rate, as in table tab:nexp1): linear in Pe~ (fig. Ca).
 TEST(NPCorrelation, LinearInPeAtFixedCa)
 {
-  auto in = scene_si(1000.0, 0.4);
+  auto in = paper_scene_si(1000.0, 0.4);
   const auto r0 = np_correlation(in);
   in.shear_rate = 3000.0;
   in.G = 3.0 * 6.3e-6;
@@ -222,7 +207,7 @@ TEST(NPCorrelation, HighBranchExponents)
 {
   for (double rate : {300.0, 1000.0, 2000.0}) {
     for (double phi : {0.15, 0.25, 0.35}) {
-      const auto in = scene_si(rate, phi);
+      const auto in = paper_scene_si(rate, phi);
       const double ca = np_correlation(in).Ca_G;
       auto set_phi = [](NPCorrelationInput &q, double v) { q.phi = v; };
       EXPECT_NEAR(log_slope(in, 0, set_phi, phi), ca + 0.945, 1e-6);
@@ -240,7 +225,7 @@ TEST(NPCorrelation, HighBranchExponents)
   }
   // at fixed G, D_yy^R ~ gdot^0.7: the sublinear cross-stream scaling of the conclusions
   auto set_rate = [](NPCorrelationInput &q, double v) { q.shear_rate = v; };
-  EXPECT_NEAR(log_slope(scene_si(1000.0, 0.3), 1, set_rate, 1000.0), 0.7, 1e-6);
+  EXPECT_NEAR(log_slope(paper_scene_si(1000.0, 0.3), 1, set_rate, 1000.0), 0.7, 1e-6);
 }
 
 // The switch: 100 1/s is the low branch (fig. corr: "gdot <= 100 1/s"), just above is high; the
@@ -248,13 +233,13 @@ TEST(NPCorrelation, HighBranchExponents)
 // phi exponents of corr1/corr3 are 1 there); D_xy jumps from C_xy^l = 0 to C_xy^h phi Pe~.
 TEST(NPCorrelation, BranchSwitchAndContinuity)
 {
-  EXPECT_EQ(np_correlation(scene_si(100.0, 0.2)).branch, NPBranch::low);
-  EXPECT_EQ(np_correlation(scene_si(100.0 * (1 + 1e-6), 0.2)).branch, NPBranch::high);
-  EXPECT_EQ(np_correlation(scene_si(99.0, 0.2)).branch, NPBranch::low);
+  EXPECT_EQ(np_correlation(paper_scene_si(100.0, 0.2)).branch, NPBranch::low);
+  EXPECT_EQ(np_correlation(paper_scene_si(100.0 * (1 + 1e-6), 0.2)).branch, NPBranch::high);
+  EXPECT_EQ(np_correlation(paper_scene_si(99.0, 0.2)).branch, NPBranch::low);
   EXPECT_NEAR(np_range::ca_switch, 0.055, 0.0005);    // the paper's 0.055, rounded
   for (double phi : {0.1, 0.2, 0.3, 0.4}) {
-    const auto lo = np_correlation(scene_si(100.0, phi));
-    const auto hi = np_correlation(scene_si(100.0 * (1 + 1e-6), phi));
+    const auto lo = np_correlation(paper_scene_si(100.0, phi));
+    const auto hi = np_correlation(paper_scene_si(100.0 * (1 + 1e-6), phi));
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(resid(hi, c) / resid(lo, c), 1.0, 0.005) << "component " << c;
     EXPECT_EQ(lo.Dxy_B, 0.0);
     ASSERT_EQ(hi.branch, NPBranch::high);
@@ -274,7 +259,7 @@ TEST(NPCorrelation, DimensionalFormWithM)
 {
   for (double rate : {10.0, 50.0, 100.0, 500.0, 2000.0}) {
     for (double phi : {0.1, 0.25, 0.4}) {
-      const auto in = scene_si(rate, phi);
+      const auto in = paper_scene_si(rate, phi);
       const auto r = np_correlation(in);
       const double ca = in.mu * rate * in.a2 / in.G;
       double M[4];
@@ -302,9 +287,9 @@ TEST(NPCorrelation, DimensionalFormWithM)
 TEST(NPCorrelation, OffDiagonalSign)
 {
   for (double rate = 101.0; rate <= 2000.0; rate *= 1.3)
-    for (double phi : {0.1, 0.2, 0.3, 0.4}) EXPECT_LT(np_correlation(scene_si(rate, phi)).Dxy, 0.0);
-  const auto p = np_correlation(scene_si(1000.0, 0.3));
-  const auto m = np_correlation(scene_si(-1000.0, 0.3));
+    for (double phi : {0.1, 0.2, 0.3, 0.4}) EXPECT_LT(np_correlation(paper_scene_si(rate, phi)).Dxy, 0.0);
+  const auto p = np_correlation(paper_scene_si(1000.0, 0.3));
+  const auto m = np_correlation(paper_scene_si(-1000.0, 0.3));
   EXPECT_EQ(m.Dxy, -p.Dxy);
   EXPECT_EQ(m.Dxx, p.Dxx);
   EXPECT_EQ(m.Dyy, p.Dyy);
@@ -319,7 +304,7 @@ TEST(NPCorrelation, UnitsInvariance)
 {
   for (double rate : {5.0, 30.0, 100.0, 1000.0, 5000.0}) {
     for (double phi : {0.05, 0.2, 0.4}) {
-      const auto s = np_correlation(scene_si(rate, phi));
+      const auto s = np_correlation(paper_scene_si(rate, phi));
       const auto u = np_correlation(scene_micro(rate, phi));
       EXPECT_NEAR(u.Pe_tilde, s.Pe_tilde, 1e-12 * s.Pe_tilde);
       EXPECT_NEAR(u.Ca_G, s.Ca_G, 1e-12 * s.Ca_G);
@@ -340,36 +325,36 @@ TEST(NPCorrelation, RangeFlags)
 {
   // the paper's ends are inside
   for (double rate : {10.0, 100.0, 2000.0})
-    for (double phi : {0.1, 0.4}) EXPECT_TRUE(np_correlation(scene_si(rate, phi)).inside()) << rate << " " << phi;
+    for (double phi : {0.1, 0.4}) EXPECT_TRUE(np_correlation(paper_scene_si(rate, phi)).inside()) << rate << " " << phi;
   // phi below and above, with the amount
-  auto r = np_correlation(scene_si(1000.0, 0.05));
+  auto r = np_correlation(paper_scene_si(1000.0, 0.05));
   ASSERT_EQ(r.outside.size(), 1u);
   EXPECT_EQ(r.outside[0].input, "phi");
   EXPECT_NEAR(r.outside[0].excess(), -0.05, 1e-15);
   EXPECT_NEAR(r.outside[0].relative(), -0.5, 1e-14);
   EXPECT_NE(r.range_message().find("phi = 0.05 is below"), std::string::npos) << r.range_message();
-  r = np_correlation(scene_si(1000.0, 0.45));
+  r = np_correlation(paper_scene_si(1000.0, 0.45));
   ASSERT_EQ(r.outside.size(), 1u);
   EXPECT_NEAR(r.outside[0].excess(), 0.05, 1e-15);
   // shear rate above: both Ca_G and the rate in 1/s; without a time unit only Ca_G
-  r = np_correlation(scene_si(2001.0, 0.3));
+  r = np_correlation(paper_scene_si(2001.0, 0.3));
   EXPECT_TRUE(has_issue(r, "Ca_G"));
   EXPECT_TRUE(has_issue(r, "shear_rate"));
-  auto in = scene_si(9.0, 0.3);
+  auto in = paper_scene_si(9.0, 0.3);
   in.time_unit_s = 0.0;
   r = np_correlation(in);
   ASSERT_EQ(r.outside.size(), 1u);
   EXPECT_EQ(r.outside[0].input, "Ca_G");
   EXPECT_LT(r.outside[0].excess(), 0.0);
   // a stiffer membrane keeps Ca_G inside at 3000 1/s, but that rate was never simulated
-  in = scene_si(3000.0, 0.3);
+  in = paper_scene_si(3000.0, 0.3);
   in.G *= 2.0;
   r = np_correlation(in);
   ASSERT_EQ(r.outside.size(), 1u);
   EXPECT_EQ(r.outside[0].input, "shear_rate");
   EXPECT_NEAR(r.outside[0].excess(), 1000.0, 1e-9);
   // NP size outside the tested 50...800 nm diameters
-  in = scene_si(1000.0, 0.3);
+  in = paper_scene_si(1000.0, 0.3);
   in.a1 = 10e-9;
   EXPECT_TRUE(has_issue(np_correlation(in), "a1/a2"));
   in.a1 = 500e-9;
@@ -380,7 +365,7 @@ TEST(NPCorrelation, RangeFlags)
 // D_B I on request (the paper's suggestion). Above the range only the flag changes.
 TEST(NPCorrelation, BelowRange)
 {
-  auto in = scene_si(5.0, 0.3);
+  auto in = paper_scene_si(5.0, 0.3);
   auto r = np_correlation(in);
   EXPECT_EQ(r.branch, NPBranch::low);
   EXPECT_GT(r.Dxx_B, 1.0);
@@ -390,22 +375,22 @@ TEST(NPCorrelation, BelowRange)
   EXPECT_EQ(r.Dxx, r.D_B);
   EXPECT_EQ(r.Dzz, r.D_B);
   EXPECT_EQ(r.Dxy, 0.0);
-  in = scene_si(1000.0, 0.0);
+  in = paper_scene_si(1000.0, 0.0);
   in.brownian_below = true;
   EXPECT_EQ(np_correlation(in).branch, NPBranch::brownian);
   in.brownian_below = false;
   r = np_correlation(in);    // phi = 0: no cells, Brownian in any branch
   EXPECT_EQ(r.Dxx_B, 1.0);
   EXPECT_EQ(r.Dxy_B, 0.0);
-  r = np_correlation(scene_si(0.0, 0.3));
+  r = np_correlation(paper_scene_si(0.0, 0.3));
   EXPECT_EQ(r.Dxx_B, 1.0);
   EXPECT_EQ(r.Dxy_B, 0.0);
   // far above, phi = 0 would be phi^(negative) in zz: still finite
-  in = scene_si(1e5, 0.0);
+  in = paper_scene_si(1e5, 0.0);
   r = np_correlation(in);
   EXPECT_EQ(r.Dzz_B, 1.0);
   // above the range with brownian_below: still the correlation
-  in = scene_si(5000.0, 0.3);
+  in = paper_scene_si(5000.0, 0.3);
   in.brownian_below = true;
   EXPECT_EQ(np_correlation(in).branch, NPBranch::high);
 }
@@ -415,7 +400,7 @@ TEST(NPCorrelation, BadInputNamed)
   const char *names[] = {"a1", "a2", "T", "kB", "mu", "G"};
   for (int k = 0; k < 6; ++k) {
     for (double bad : {0.0, -1.0, std::nan("")}) {
-      auto in = scene_si(1000.0, 0.2);
+      auto in = paper_scene_si(1000.0, 0.2);
       double *field[] = {&in.a1, &in.a2, &in.T, &in.kB, &in.mu, &in.G};
       *field[k] = bad;
       try {
@@ -427,10 +412,10 @@ TEST(NPCorrelation, BadInputNamed)
     }
   }
   for (double bad : {-0.1, 1.0, 1.5}) {
-    auto in = scene_si(1000.0, bad);
+    auto in = paper_scene_si(1000.0, bad);
     EXPECT_THROW(np_correlation(in), std::invalid_argument);
   }
-  auto in = scene_si(INFINITY, 0.2);
+  auto in = paper_scene_si(INFINITY, 0.2);
   EXPECT_THROW(np_correlation(in), std::invalid_argument);
 }
 
@@ -454,7 +439,7 @@ TableCheck check_public_rows(const NPCorrelationConstants &k, bool print)
   if (print) std::printf("  gdot  phi branch | D/D_B measured, correlation, RESID ratio (xx yy zz xy)\n");
   for (const auto &f : public_rows()) {
     const double rate = std::stod(f[0]), phi = std::stod(f[1]);
-    const auto r = np_correlation(scene_si(rate, phi), k);
+    const auto r = np_correlation(paper_scene_si(rate, phi), k);
     const double pred[4] = {r.Dxx_B, r.Dyy_B, r.Dzz_B, r.Dxy_B};
     if (print) std::printf("%6.0f %4.1f %6s |", rate, phi, branch_name(r.branch));
     for (int c = 0; c < 4; ++c) {

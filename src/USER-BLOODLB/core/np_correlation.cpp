@@ -31,6 +31,21 @@ void check(std::vector<NPRangeIssue> &out, const char *name, double v, double lo
 }
 }    // namespace
 
+NPCorrelationInput paper_scene_si(double shear_rate, double phi)
+{
+  NPCorrelationInput in;
+  in.shear_rate = shear_rate;
+  in.phi = phi;
+  in.a1 = 50e-9;
+  in.a2 = 2.9e-6;
+  in.T = 310.0;
+  in.kB = 1.380649e-23;
+  in.mu = 1.2e-3;
+  in.G = 6.3e-6;
+  in.time_unit_s = 1.0;
+  return in;
+}
+
 const char *branch_name(NPBranch b)
 {
   switch (b) {

@@ -84,6 +84,10 @@ struct NPCorrelationResult {
 void np_correlation_normalised(double phi, double pe_tilde, double ca_g, NPBranch branch,
                                const NPCorrelationConstants &c, double out[4]);
 
+// The paper's scene in SI units: 100 nm NP (a1 = 50 nm), RBC effective radius 2.9 um, 310 K,
+// plasma 1.2 cP, G = 6.3 uN/m; the tool's defaults.
+NPCorrelationInput paper_scene_si(double shear_rate = 0.0, double phi = 0.0);
+
 // The full evaluation: groups, branch (low for Ca_G <= ca_switch), tensor, range check.
 // Throws std::invalid_argument naming the input if a1, a2, T, kB, mu or G is not positive
 // (or not finite), phi is outside [0, 1) or the shear rate is not finite.
