@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from lbtest import parse_args, run_lammps, thermo, write_atoms_data  # noqa: E402
+from lbtest import Checks, parse_args, run_lammps, thermo, write_atoms_data  # noqa: E402
 from msd_diffusion import covariance, diffusion, read_dump  # noqa: E402
 
 N_NP, L, GDOT, MU, A, T = 5000, 8, 1.0e-3, 1.0 / 6.0, 0.5, 1.0e-4
@@ -61,7 +61,7 @@ def position_difference(P, Q):
     return np.abs(d).max()
 
 
-def check_raw_law(th, fails):
+def check_raw_law(th, ck):
     """Single-origin raw covariances at every thermo step against the exact law, with the
     sampling error of a variance or covariance of N Gaussian pairs (4 sigma)."""
     t = th["Step"][1:] * 1.0
@@ -77,15 +77,14 @@ def check_raw_law(th, fails):
               ("raw <dy dz>", th["c_msd[12]"][1:], 0 * t, np.sqrt(syy * syy / n))]
     for name, got, want, sig in checks:
         z = np.abs(got - want) / sig
-        print(f"{name}: end {got[-1]:.6g} vs exact {want[-1]:.6g}, max |z| = {z.max():.2f}")
-        if z.max() > 4.0:
-            fails.append(f"{name} departs from the shear-dispersion law by {z.max():.1f} sigma")
+        ck.check(z.max() <= 4.0, f"{name}: end {got[-1]:.6g} vs exact {want[-1]:.6g}, "
+                 f"max |z| = {z.max():.2f} (limit 4 sigma)")
     # the dispersion term must really be there (guards against a test that passes with gdot = 0)
     ratio = th["c_msd[7]"][-1] / th["c_msd[8]"][-1]
     print(f"raw <dx^2>/<dy^2> at the end = {ratio:.2f} (exact {1 + GDOT**2 * t[-1]**2 / 3:.2f})")
 
 
-def check_nonaffine(dump, fails, label):
+def check_nonaffine(dump, ck, label):
     """D from the covariance of the non-affine displacement over one dump interval, averaged over
     all atoms and all 40 time origins (2e5 samples, 0.3% sampling error): for a process that is
     diffusive from the start it is the most precise estimate. The tool's long-time slope fit
@@ -97,30 +96,27 @@ def check_nonaffine(dump, fails, label):
     print(f"{label}: non-affine D/D_B = " + ", ".join(f"{n} {d / DB:.4f}" for n, d in zip(names, D)))
     print(f"{label}: long-time fit D/D_B = " + ", ".join(f"{n} {d / DB:.4f}" for n, d in zip(names, Dfit)))
     for n, d in zip(names[:3], Dfit[:3]):
-        if abs(d / DB - 1) > 0.06:
-            fails.append(f"{label}: long-time fit D_{n}/D_B = {d / DB:.4f}, expected 1 within 6%")
+        ck.check(abs(d / DB - 1) <= 0.06, f"{label}: long-time fit D_{n}/D_B = {d / DB:.4f}, 1 within 6%")
     for n, d in zip(names[:3], D[:3]):
-        if abs(d / DB - 1) > 0.02:
-            fails.append(f"{label}: non-affine D_{n}/D_B = {d / DB:.4f}, expected 1 within 2%")
+        ck.check(abs(d / DB - 1) <= 0.02, f"{label}: non-affine D_{n}/D_B = {d / DB:.4f}, 1 within 2%")
     for n, d in zip(names[3:], D[3:]):
-        if abs(d / DB) > 0.02:
-            fails.append(f"{label}: non-affine D_{n}/D_B = {d / DB:.4f}, expected |.| < 0.02")
+        ck.check(abs(d / DB) <= 0.02, f"{label}: non-affine D_{n}/D_B = {d / DB:.4f}, |.| <= 0.02")
     return X
 
 
 def main():
     a = parse_args()
     w = a.workdir
-    fails = []
+    ck = Checks()
     write_atoms_data(os.path.join(w, "data.np"), N_NP, L, seed=4711, title="free nanoparticles")
     out = run_lammps(a.lmp, w, script("np1"), "np1")
     th = thermo(out)[0]
-    check_raw_law(th, fails)
-    X1 = check_nonaffine(os.path.join(w, "dump.np1"), fails, "1 rank")
+    check_raw_law(th, ck)
+    X1 = check_nonaffine(os.path.join(w, "dump.np1"), ck, "1 rank")
     # the thermo non-affine covariance (single origin) agrees with the dump's per-atom values
     d = X1[-1] - X1[-1].mean(axis=0)
-    if abs((d[:, 0] ** 2).mean() - th["c_msd[1]"][-1]) > 1e-9 * th["c_msd[1]"][-1]:
-        fails.append("compute msd/nonaffine vector and per-atom output disagree")
+    ck.check(abs((d[:, 0] ** 2).mean() - th["c_msd[1]"][-1]) <= 1e-9 * th["c_msd[1]"][-1],
+             "compute msd/nonaffine vector and per-atom output agree")
 
     for procs in ("1 2 1", "1 1 2"):
         tag = procs.replace(" ", "")
@@ -131,9 +127,7 @@ def main():
         _, P1 = read_dump(os.path.join(w, "pos.np1"))
         _, P2 = read_dump(os.path.join(w, "pos.np" + tag))
         diff = max(diff, position_difference(P2, P1))
-        print(f"processors {procs} vs 1 rank: max per-atom difference {diff:.3e}")
-        if not diff < 1e-9:
-            fails.append(f"2 ranks ({procs}) give different trajectories: {diff:.3e}")
+        ck.check(diff < 1e-9, f"processors {procs} vs 1 rank: max per-atom difference {diff:.3e}")
 
     # restart mid-run: N/2, write_restart, read_restart, N/2 (on 2 ranks for the second half)
     run_lammps(a.lmp, w, script("ra", steps=STEPS // 2, restart_out="np.restart"), "ra")
@@ -142,14 +136,8 @@ def main():
     _, P1 = read_dump(os.path.join(w, "pos.np1"))
     _, Pb = read_dump(os.path.join(w, "pos.rb"))
     diff = max(np.abs(Xb[-1] - X1[-1]).max(), position_difference(Pb[-1], P1[-1]))
-    print(f"restart at step {STEPS // 2}: max per-atom difference at the end {diff:.3e}")
-    if not diff < 1e-9:
-        fails.append(f"restarted run differs from the uninterrupted one: {diff:.3e}")
-
-    if fails:
-        print("FAIL:\n  " + "\n  ".join(fails))
-        sys.exit(1)
-    print("PASS")
+    ck.check(diff < 1e-9, f"restart at step {STEPS // 2}: max per-atom difference at the end {diff:.3e}")
+    ck.finish()
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
-from lbtest import parse_args, run_lammps, thermo, write_atoms_data  # noqa: E402
+from lbtest import Checks, parse_args, run_lammps, thermo, write_atoms_data  # noqa: E402
 
 TAU, A = 1.0, 0.3
 ETA = (TAU - 0.5) / 3.0
@@ -69,23 +69,20 @@ def drag(lmp, w, L, procs="* * *", g="auto", np_=1):
 def main():
     a = parse_args()
     w = a.workdir
-    fails = []
+    ck = Checks()
     L = 16
     want = 1 / (6 * np.pi * ETA * A) - 2.837297 / (6 * np.pi * ETA * L)
     mob, th, out = drag(a.lmp, w, L)
     g = th["f_np"][-1]
     m = re.search(r"g = ([0-9.]+) measured for tau", out)
-    print(f"g measured at init: {g:.6g} ({'logged' if m else 'NOT logged'})")
-    print(f"drag L={L}: mobility {mob:.6f}, Hasimoto {want:.6f}, ratio {mob / want:.5f}")
-    if not m:
-        fails.append("the measured g is not reported in the log")
-    if abs(mob / want - 1) > 0.01:
-        fails.append(f"two-way drag mobility {mob:.6f} is not Hasimoto's {want:.6f} within 1%")
+    ck.check(bool(m), f"g measured at init: {g:.6g}, reported in the log")
+    ck.check(abs(mob / want - 1) <= 0.01,
+             f"drag L={L}: mobility {mob:.6f}, Hasimoto {want:.6f}, ratio {mob / want:.5f} (limit 1%)")
     mob0, _, _ = drag(a.lmp, w, L, g="none")
     excess = mob0 - mob
-    print(f"uncorrected: mobility {mob0:.6f}; excess {excess:.6f} vs 1/(g eta dx) = {1 / (g * ETA):.6f}")
-    if abs(excess * g * ETA - 1) > 0.02:
-        fails.append("without the correction the excess mobility is not the lattice's 1/(g eta dx)")
+    ck.check(abs(excess * g * ETA - 1) <= 0.02,
+             f"uncorrected: mobility {mob0:.6f}; excess {excess:.6f} vs 1/(g eta dx) = {1 / (g * ETA):.6f} "
+             "(limit 2%)")
     # momentum: zero (to round-off) on 2 ranks, the particle crossing y and z rank boundaries
     mob2, th2, _ = drag(a.lmp, w, L, procs="1 2 1", np_=2)
     # (step 0 is before any force has acted; the uniform force is halved out of it)
@@ -94,12 +91,10 @@ def main():
     travel = th2["v_dy"][-1]
     print(f"2 ranks: mobility {mob2:.6f}, |fluid momentum| max {pmax:.3e} (impulse given {impulse:.3g}), "
           f"y travel {travel:.3g} from 7.21 across the rank boundary at 8")
-    if pmax > 1e-12 * impulse:
-        fails.append(f"fluid momentum {pmax:.3e} is not conserved to round-off on 2 ranks")
-    if travel < 8:
-        fails.append("the particle did not cross both rank boundaries along y")
-    if abs(mob2 / mob - 1) > 1e-9:
-        fails.append("1 and 2 ranks give different drag")
+    ck.check(pmax <= 1e-12 * impulse, f"2 ranks: |fluid momentum| max {pmax:.3e} for an impulse of "
+             f"{impulse:.3g}: conserved to round-off")
+    ck.check(travel >= 8, f"2 ranks: the particle crossed both rank boundaries along y ({travel:.3g})")
+    ck.check(abs(mob2 / mob - 1) <= 1e-9, f"1 and 2 ranks give the same drag ({mob2:.9f}, {mob:.9f})")
 
     # many forced particles in shear, across the sheared boundary, on 1 and 2 ranks
     def shear_script(procs, coupling, force=True):
@@ -136,26 +131,16 @@ run 3000
             ref = X
             continue
         d = np.abs(X - ref).max()
-        print(f"sheared, forced, two-way: processors {procs} vs 1 rank: max difference {d:.3e}")
-        if d > 1e-9:
-            fails.append(f"two-way in shear differs on processors {procs}: {d:.3e}")
+        ck.check(d <= 1e-9, f"sheared, forced, two-way: processors {procs} vs 1 rank: max difference {d:.3e}")
     run_lammps(a.lmp, w, shear_script("1 1 1", "one-way"), "shear_oneway")
     d = np.abs(final_positions("dump.shear") - ref).max()
-    print(f"forced particles: two-way vs one-way differ by {d:.3e} (the fluid responds)")
-    if d < 1e-6:
-        fails.append("two-way coupling had no effect on forced particles")
+    ck.check(d >= 1e-6, f"forced particles: two-way vs one-way differ by {d:.3e} (the fluid responds)")
     run_lammps(a.lmp, w, shear_script("1 1 1", "two-way", force=False), "free_twoway")
     X2 = final_positions("dump.shear")
     run_lammps(a.lmp, w, shear_script("1 1 1", "one-way", force=False), "free_oneway")
     d = np.abs(final_positions("dump.shear") - X2).max()
-    print(f"free particles: two-way vs one-way differ by {d:.3e}")
-    if d > 1e-12:
-        fails.append("free particles move differently in two-way coupling")
-
-    if fails:
-        print("FAIL:\n  " + "\n  ".join(fails))
-        sys.exit(1)
-    print("PASS")
+    ck.check(d <= 1e-12, f"free particles: two-way vs one-way differ by {d:.3e}")
+    ck.finish()
 
 
 if __name__ == "__main__":
