@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -311,6 +313,299 @@ void smooth_biconcave(TriMesh &m, const EvansFung &ef, int sweeps, double step)
       project_biconcave(ef, x);
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+void biconcave_normal(const EvansFung &ef, double eta, double phi, double n[3])
+{
+  double dr, dz;
+  ef.meridian_tangent(eta, dr, dz);
+  // the meridian tangent (dr, dz) turned by -90 degrees points outwards (z up at eta = 0)
+  const double l = std::sqrt(dr * dr + dz * dz);
+  n[0] = -dz * std::cos(phi) / l;
+  n[1] = -dz * std::sin(phi) / l;
+  n[2] = dr / l;
+}
+
+std::vector<int> sphere_hull(const std::vector<double> &u)
+{
+  const int np = (int) u.size() / 3;
+  if (np < 4) throw std::runtime_error("sphere_hull: needs at least 4 points");
+  auto P = [&](int i) { return &u[3 * i]; };
+  auto orient = [&](int a, int b, int c, int p) {
+    const double *A = P(a), *B = P(b), *C = P(c), *Q = P(p);
+    const double e[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
+    const double f[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
+    const double g[3] = {Q[0] - A[0], Q[1] - A[1], Q[2] - A[2]};
+    return g[0] * (e[1] * f[2] - e[2] * f[1]) + g[1] * (e[2] * f[0] - e[0] * f[2]) +
+        g[2] * (e[0] * f[1] - e[1] * f[0]);
+  };
+  // seed tetrahedron: 0, the point farthest from 0, the one farthest from their line, the one
+  // farthest from their plane
+  int s[4] = {0, 0, 0, 0};
+  double best = -1;
+  for (int i = 1; i < np; ++i) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += (P(i)[k] - P(0)[k]) * (P(i)[k] - P(0)[k]);
+    if (d > best) best = d, s[1] = i;
+  }
+  best = -1;
+  for (int i = 1; i < np; ++i) {
+    const double *A = P(0), *B = P(s[1]), *C = P(i);
+    const double e[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
+    const double f[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
+    const double c[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
+    const double d = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    if (d > best) best = d, s[2] = i;
+  }
+  best = -1;
+  for (int i = 1; i < np; ++i) {
+    const double d = std::fabs(orient(0, s[1], s[2], i));
+    if (d > best) best = d, s[3] = i;
+  }
+  if (!(best > 0)) throw std::runtime_error("sphere_hull: points are coplanar");
+
+  std::vector<std::array<int, 3>> face;
+  std::vector<char> alive;
+  auto add = [&](int a, int b, int c) {
+    face.push_back({a, b, c});
+    alive.push_back(1);
+  };
+  // outward: the fourth seed point lies behind every seed face
+  const int t[4][3] = {{s[0], s[1], s[2]}, {s[0], s[1], s[3]}, {s[0], s[2], s[3]}, {s[1], s[2], s[3]}};
+  const int other[4] = {s[3], s[2], s[1], s[0]};
+  for (int k = 0; k < 4; ++k) {
+    if (orient(t[k][0], t[k][1], t[k][2], other[k]) < 0) add(t[k][0], t[k][1], t[k][2]);
+    else add(t[k][0], t[k][2], t[k][1]);
+  }
+  // Incremental insertion. A point on the unit sphere is outside the hull of the others unless
+  // it repeats one, so some face must see it. The tolerance only decides for (near-)cocircular
+  // points, where either diagonal is a valid hull.
+  std::vector<std::pair<int, int>> rim;
+  std::vector<int> seen;
+  for (int p = 0; p < np; ++p) {
+    if (p == s[0] || p == s[1] || p == s[2] || p == s[3]) continue;
+    seen.clear();
+    for (int f = 0; f < (int) face.size(); ++f)
+      if (alive[f] && orient(face[f][0], face[f][1], face[f][2], p) > 1e-15) seen.push_back(f);
+    if (seen.empty())
+      throw std::runtime_error("sphere_hull: point " + std::to_string(p) + " is not on the hull");
+    std::set<std::pair<int, int>> dir;
+    for (int f : seen)
+      for (int k = 0; k < 3; ++k) dir.insert({face[f][k], face[f][(k + 1) % 3]});
+    rim.clear();
+    for (int f : seen) {
+      alive[f] = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int a = face[f][k], b = face[f][(k + 1) % 3];
+        if (!dir.count({b, a})) rim.push_back({a, b});
+      }
+    }
+    for (const auto &e : rim) add(e.first, e.second, p);
+  }
+  std::vector<int> tri;
+  for (std::size_t f = 0; f < face.size(); ++f)
+    if (alive[f]) tri.insert(tri.end(), face[f].begin(), face[f].end());
+  return tri;
+}
+
+namespace {
+// interior angle at vertex a of triangle (a, b, c)
+double corner_angle(const double *a, const double *b, const double *c)
+{
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return std::atan2(std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]),
+                    u[0] * v[0] + u[1] * v[1] + u[2] * v[2]);
+}
+}    // namespace
+
+int delaunay_flips(TriMesh &m, double tol)
+{
+  build_topology(m);
+  std::set<std::pair<int, int>> edges;
+  for (int e = 0; e < m.ne(); ++e) edges.insert({m.edge[2 * e], m.edge[2 * e + 1]});
+  int flips = 0;
+  for (int pass = 0; pass < 1000; ++pass) {
+    // triangle of each directed edge, so a flip can find and rewrite both triangles
+    std::map<std::pair<int, int>, int> owner;
+    for (int t = 0; t < m.nt(); ++t)
+      for (int k = 0; k < 3; ++k) owner[{m.tri[3 * t + k], m.tri[3 * t + (k + 1) % 3]}] = t;
+    std::vector<char> touched(m.nt(), 0);
+    int now = 0;
+    for (int e = 0; e < m.ne(); ++e) {
+      const int *q = &m.dihedral[4 * e];    // triangles (i, j, k) and (k, j, l)
+      const int i = q[0], j = q[1], k = q[2], l = q[3];
+      const int t1 = owner.at({j, k}), t2 = owner.at({k, j});
+      if (touched[t1] || touched[t2]) continue;    // rewritten in this pass: topology is stale
+      const double s = corner_angle(m.pos(i), m.pos(j), m.pos(k)) + corner_angle(m.pos(l), m.pos(k), m.pos(j));
+      if (s <= PI + tol) continue;
+      const std::pair<int, int> d = {std::min(i, l), std::max(i, l)};
+      if (edges.count(d)) continue;    // the flip would duplicate an edge
+      // quad i, j, l, k in counter-clockwise order: the new diagonal gives (i, j, l), (i, l, k)
+      const int a[3] = {i, j, l}, b[3] = {i, l, k};
+      std::copy(a, a + 3, &m.tri[3 * t1]);
+      std::copy(b, b + 3, &m.tri[3 * t2]);
+      edges.erase({std::min(j, k), std::max(j, k)});
+      edges.insert(d);
+      touched[t1] = touched[t2] = 1;
+      ++now;
+    }
+    flips += now;
+    build_topology(m);
+    if (now == 0) return flips;
+  }
+  throw std::runtime_error("delaunay_flips: no convergence");
+}
+
+TriMesh spread_biconcave(int nv, const EvansFung &ef, int iterations, unsigned seed)
+{
+  if (nv < 12) throw std::invalid_argument("spread_biconcave: needs at least 12 vertices");
+  // area enclosed above meridian angle eta, tabulated for the equal-area start
+  const int NT = 20000;
+  std::vector<double> cum(NT + 1, 0.0);
+  auto dA = [&](double eta) {
+    double r, z, dr, dz;
+    ef.meridian(eta, r, z);
+    ef.meridian_tangent(eta, dr, dz);
+    return 2.0 * PI * r * std::sqrt(dr * dr + dz * dz);
+  };
+  for (int i = 1; i <= NT; ++i)
+    cum[i] = cum[i - 1] + 0.5 * (dA(PI * (i - 1) / NT) + dA(PI * i / NT)) * PI / NT;
+  const double area = cum[NT];
+  std::vector<double> eta(nv), phi(nv), x(3 * nv);
+  const double golden = PI * (3.0 - std::sqrt(5.0));
+  auto place = [&](int v) {
+    double r, z;
+    ef.meridian(eta[v], r, z);
+    x[3 * v] = r * std::cos(phi[v]);
+    x[3 * v + 1] = r * std::sin(phi[v]);
+    x[3 * v + 2] = z;
+  };
+  for (int v = 0; v < nv; ++v) {
+    const double target = (v + 0.5) / nv * area;
+    const int i = (int) (std::lower_bound(cum.begin(), cum.end(), target) - cum.begin());
+    const double w = (target - cum[i - 1]) / (cum[i] - cum[i - 1]);
+    eta[v] = PI * (i - 1 + w) / NT;
+    phi[v] = std::fmod(golden * v, 2.0 * PI);
+    place(v);
+  }
+
+  // soft repulsion of range rc; a cell list keeps a step O(nv)
+  // Coulomb-like repulsion cut smoothly at rc = 3 a_hex: long enough that the density evens out
+  // over several neighbours (a contact-range potential leaves a glass with ~50% 5- and
+  // 7-fold vertices), short enough for a cell list and for the two faces of the dimple to be
+  // told apart by their normals. Annealing noise in the first half lets the lattice heal: at
+  // 642 vertices ~12 + 2 x 10 five- and seven-fold vertices remain, edge spread ~5%.
+  const double a_hex = std::sqrt(2.0 * area / (std::sqrt(3.0) * nv)), rc = 3.0 * a_hex;
+  // xorshift64 from a splitmix64-scrambled seed: the same mesh on every machine
+  std::uint64_t rng = 0x9E3779B97F4A7C15ull * (seed + 1ull);
+  rng = (rng ^ (rng >> 30)) * 0xBF58476D1CE4E5B9ull;
+  rng = (rng ^ (rng >> 27)) * 0x94D049BB133111EBull;
+  rng ^= rng >> 31;
+  if (rng == 0) rng = 88172645463325252ull;
+  auto uniform = [&]() {
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double) (rng >> 11) * (1.0 / 9007199254740992.0) - 0.5;
+  };
+  double zmax = 0, rdummy;
+  ef.max_thickness(zmax, rdummy);
+  const double lo[3] = {-ef.R0 - rc, -ef.R0 - rc, -0.5 * zmax - rc};
+  int nc[3];
+  for (int d = 0; d < 3; ++d) nc[d] = std::max(1, (int) std::floor(-2.0 * lo[d] / rc));
+  std::vector<int> head(nc[0] * nc[1] * nc[2]), next(nv), cell(3 * nv);
+  std::vector<double> f(3 * nv), nrm(3 * nv);
+  const double step = 0.2 * a_hex * a_hex;    // a lone neighbour at a_hex moves a point 0.13 a_hex
+  for (int it = 0; it < iterations; ++it) {
+    std::fill(head.begin(), head.end(), -1);
+    for (int v = 0; v < nv; ++v) {
+      int id = 0;
+      for (int d = 0; d < 3; ++d) {
+        cell[3 * v + d] = std::min(nc[d] - 1, std::max(0, (int) ((x[3 * v + d] - lo[d]) / (-2.0 * lo[d]) * nc[d])));
+        id = id * nc[d] + cell[3 * v + d];
+      }
+      next[v] = head[id];
+      head[id] = v;
+      biconcave_normal(ef, eta[v], phi[v], &nrm[3 * v]);
+    }
+    std::fill(f.begin(), f.end(), 0.0);
+    for (int v = 0; v < nv; ++v) {
+      const int *c = &cell[3 * v];
+      for (int ox = -1; ox <= 1; ++ox)
+        for (int oy = -1; oy <= 1; ++oy)
+          for (int oz = -1; oz <= 1; ++oz) {
+            const int cx = c[0] + ox, cy = c[1] + oy, cz = c[2] + oz;
+            if (cx < 0 || cy < 0 || cz < 0 || cx >= nc[0] || cy >= nc[1] || cz >= nc[2]) continue;
+            for (int w = head[(cx * nc[1] + cy) * nc[2] + cz]; w >= 0; w = next[w]) {
+              if (w <= v) continue;
+              const double dx[3] = {x[3 * v] - x[3 * w], x[3 * v + 1] - x[3 * w + 1], x[3 * v + 2] - x[3 * w + 2]};
+              const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+              if (r2 >= rc * rc) continue;
+              if (nrm[3 * v] * nrm[3 * w] + nrm[3 * v + 1] * nrm[3 * w + 1] + nrm[3 * v + 2] * nrm[3 * w + 2] <= 0)
+                continue;
+              // force (a/r - a/rc) / r along the separation, zero at rc
+              const double r = std::sqrt(r2), g = (a_hex / r - a_hex / rc) / r2;
+              for (int d = 0; d < 3; ++d) {
+                f[3 * v + d] += g * dx[d];
+                f[3 * w + d] -= g * dx[d];
+              }
+            }
+          }
+    }
+    for (int v = 0; v < nv; ++v) {
+      double *p = &x[3 * v];
+      const double *n = &nrm[3 * v], *fv = &f[3 * v];
+      const double fn = fv[0] * n[0] + fv[1] * n[1] + fv[2] * n[2];
+      double mv[3], len = 0;
+      for (int d = 0; d < 3; ++d) {
+        mv[d] = step * (fv[d] - fn * n[d]);
+        len += mv[d] * mv[d];
+      }
+      len = std::sqrt(len);
+      const double cap = 0.1 * a_hex;    // no point jumps past a neighbour
+      for (int d = 0; d < 3; ++d) p[d] += len > cap ? mv[d] * cap / len : mv[d];
+      const double kick = 0.2 * a_hex * std::max(0.0, 1.0 - 2.0 * it / iterations);
+      for (int d = 0; d < 3; ++d) p[d] += kick * uniform();
+      // back onto the surface near the old meridian angle (a step moves it < 0.1 a_hex)
+      const double rp = std::sqrt(p[0] * p[0] + p[1] * p[1]), zp = p[2];
+      if (rp > 0) phi[v] = std::atan2(p[1], p[0]);
+      const double wdt = std::min(0.5, 4.0 * a_hex / ef.R0);
+      eta[v] = golden_min(
+          [&](double e) {
+            double r, z;
+            ef.meridian(e, r, z);
+            return (r - rp) * (r - rp) + (z - zp) * (z - zp);
+          },
+          std::max(0.0, eta[v] - wdt), std::min(PI, eta[v] + wdt), 50);
+      place(v);
+    }
+  }
+
+  TriMesh m;
+  m.x = x;
+  std::vector<double> u(3 * nv);
+  for (int v = 0; v < nv; ++v) {
+    u[3 * v] = std::sin(eta[v]) * std::cos(phi[v]);
+    u[3 * v + 1] = std::sin(eta[v]) * std::sin(phi[v]);
+    u[3 * v + 2] = std::cos(eta[v]);
+  }
+  m.tri = sphere_hull(u);
+  // the map keeps orientation, so every triangle must still face outwards on the cell
+  for (int t = 0; t < m.nt(); ++t) {
+    const int *q = &m.tri[3 * t];
+    const double *a = m.pos(q[0]), *b = m.pos(q[1]), *c = m.pos(q[2]);
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double nt[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    double ns[3];
+    biconcave_normal(ef, (eta[q[0]] + eta[q[1]] + eta[q[2]]) / 3.0, std::atan2(a[1] + b[1] + c[1], a[0] + b[0] + c[0]), ns);
+    if (nt[0] * ns[0] + nt[1] * ns[1] + nt[2] * ns[2] <= 0)
+      throw std::runtime_error("spread_biconcave: triangle " + std::to_string(t) + " faces inwards");
+  }
+  delaunay_flips(m);
+  return m;
 }
 
 void scale_mesh(TriMesh &m, double s)

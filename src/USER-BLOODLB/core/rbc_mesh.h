@@ -66,6 +66,31 @@ void project_biconcave(const EvansFung &ef, double p[3]);
 // biconcave map squeezes near the rim; the topology is unchanged.
 void smooth_biconcave(TriMesh &m, const EvansFung &ef, int sweeps, double step = 0.25);
 
+// Any number of vertices, no preferred axis: nv points spread over the biconcave surface and
+// triangulated (the alternative to icosphere + map_biconcave + smooth_biconcave).
+//  1. start: a Fibonacci lattice on the surface of revolution (point k at the height that
+//     encloses the area fraction (k + 1/2)/nv, turned by the golden angle from point k-1);
+//  2. relax: `iterations` gradient steps of a Coulomb-like repulsion (force (a/r - a/r_c)/r,
+//     a the hexagonal spacing for the surface's area, r_c = 3a) between points whose surface
+//     normals are less than 90 degrees apart (so the two faces of the thin dimple do not push
+//     each other), each step tangential and projected back, with decaying random kicks
+//     (fixed seed) in the first half to anneal lattice defects;
+//  3. triangulate: the convex hull of the points' preimages on the unit sphere (inverse of
+//     map_biconcave) is a closed, outward triangulation; edge flips then make it Delaunay on
+//     the biconcave surface itself (every edge's two opposite angles sum to <= pi).
+// Deterministic for a given seed; other seeds give other, equally good meshes (for ensembles
+// of discretisations). Throws std::invalid_argument for nv < 12.
+TriMesh spread_biconcave(int nv, const EvansFung &ef, int iterations = 4000, unsigned seed = 1);
+// Triangles (outward, counter-clockwise) of the convex hull of points on the unit sphere
+// (3 per point). Every point must be a hull vertex; throws std::runtime_error otherwise.
+std::vector<int> sphere_hull(const std::vector<double> &u);
+// Flip edges until the triangulation is Delaunay on the surface (opposite angles of every
+// edge sum to <= pi + tol), never creating an edge that exists. Returns the number of flips;
+// m's edges and dihedrals are rebuilt.
+int delaunay_flips(TriMesh &m, double tol = 1e-12);
+// Euclidean outward unit normal of the biconcave surface at meridian angle eta, azimuth phi.
+void biconcave_normal(const EvansFung &ef, double eta, double phi, double n[3]);
+
 void scale_mesh(TriMesh &m, double s);
 
 struct MeshStats {
