@@ -36,6 +36,11 @@ add_test(NAME tools.np_correlation
          COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_np_correlation.py
                  --cli $<TARGET_FILE:np_correlation_cli>)
 
+# tools: the mesh tool's command line
+add_test(NAME tools.rbc_mesh_cli
+         COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_rbc_mesh_cli.py
+                 --tool $<TARGET_FILE:rbc_mesh> --workdir ${CMAKE_CURRENT_BINARY_DIR}/tools_rbc_mesh)
+
 # membrane styles (bond wlc/pow, angle bloodlb/area, dihedral bloodlb/bending, fix bloodlb/cell,
 # atom_style bloodlb/membrane): each driver builds its cell with the mesh tool at test time
 file(GLOB MEMBRANE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/membrane/test_*.py)

@@ -2,6 +2,7 @@
 //
 //   rbc_mesh --n 8 --out rbc642.mol [--scale 1.0] [--smooth 20] [--rest rbc642.rest]
 //   rbc_mesh --nv 613 --out rbc.mol          (frequency with the nearest vertex count)
+//   rbc_mesh --mesh spread --nv 613 --out rbc613.mol   (exactly 613 spread vertices)
 //
 // The mesh itself comes from the package core (src/USER-BLOODLB/core/rbc_mesh.h). Eigen is
 // used here only for the report: an independent recomputation of the geometry and the
@@ -18,6 +19,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,14 +34,20 @@ namespace {
 void usage(FILE *f)
 {
   std::fprintf(f,
-               "usage: rbc_mesh (--n N | --nv NV) --out FILE.mol [--rest FILE] [--scale S] "
-               "[--smooth SWEEPS]\n"
+               "usage: rbc_mesh [--mesh icosphere|spread] (--n N | --nv NV) --out FILE.mol "
+               "[--rest FILE] [--scale S] [--smooth SWEEPS] [--iterations K] [--seed S]\n"
+               "  --mesh M     icosphere (default): mapped geodesic sphere; spread: NV points\n"
+               "               spread by repulsion over the cell, Delaunay-triangulated\n"
                "  --n N        geodesic frequency: 10 N^2 + 2 vertices (4: 162, 8: 642, 16: 2562)\n"
-               "  --nv NV      choose the frequency whose vertex count is nearest to NV\n"
+               "  --nv NV      icosphere: the frequency whose vertex count is nearest to NV;\n"
+               "               spread: exactly NV vertices (>= 12)\n"
                "  --out FILE   LAMMPS molecule template to write\n"
                "  --rest FILE  rest lengths/areas/angles (default: FILE.mol with .rest)\n"
                "  --scale S    multiply all coordinates by S (default 1: R0 = 3.91 um)\n"
-               "  --smooth K   tangential relaxation sweeps for more even edges (default 20)\n");
+               "  --smooth K   tangential relaxation sweeps for more even edges (default 20\n"
+               "               for icosphere, 0 for spread)\n"
+               "  --iterations K  spread: repulsion steps (default 4000)\n"
+               "  --seed S     spread: seed of the annealing kicks (default 1)\n");
 }
 
 struct Report {
@@ -77,13 +85,13 @@ Report report_geometry(const mesh::TriMesh &m)
   return r;
 }
 
-bool write_molecule(const std::string &path, const mesh::TriMesh &m, int n, double scale,
-                    int sweeps)
+bool write_molecule(const std::string &path, const mesh::TriMesh &m, const std::string &how,
+                    double scale, int sweeps)
 {
   FILE *f = std::fopen(path.c_str(), "w");
   if (!f) return false;
-  std::fprintf(f, "# RBC membrane (bloodlb rbc_mesh): Evans-Fung biconcave disc, frequency-%d "
-                  "geodesic sphere, scale %g, %d smoothing sweeps\n\n", n, scale, sweeps);
+  std::fprintf(f, "# RBC membrane (bloodlb rbc_mesh): Evans-Fung biconcave disc, %s, "
+                  "scale %g, %d smoothing sweeps\n\n", how.c_str(), scale, sweeps);
   std::fprintf(f, "%d atoms\n%d bonds\n%d angles\n%d dihedrals\n", m.nv(), m.ne(), m.nt(), m.ne());
   std::fprintf(f, "\nCoords\n\n");
   for (int v = 0; v < m.nv(); ++v)
@@ -124,13 +132,44 @@ bool write_rest(const std::string &path, const std::string &mol, const mesh::Tri
   for (int e = 0; e < m.ne(); ++e) std::fprintf(f, "%d %.12g\n", e + 1, th[e]);
   return std::fclose(f) == 0;
 }
+
+// strict numbers: "--nv 6x0" or "--scale big" is an error, not 6 or 0
+int int_arg(const std::string &opt, const char *text)
+{
+  char *end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || v < INT_MIN || v > INT_MAX) {
+    std::fprintf(stderr, "rbc_mesh: %s expects an integer, got '%s'\n", opt.c_str(), text);
+    std::exit(2);
+  }
+  return (int) v;
+}
+
+double real_arg(const std::string &opt, const char *text)
+{
+  char *end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v)) {
+    std::fprintf(stderr, "rbc_mesh: %s expects a number, got '%s'\n", opt.c_str(), text);
+    std::exit(2);
+  }
+  return v;
+}
+
+void require(bool ok, const char *what)
+{
+  if (!ok) {
+    std::fprintf(stderr, "rbc_mesh: %s\n", what);
+    std::exit(2);
+  }
+}
 }    // namespace
 
 int main(int argc, char **argv)
 {
-  int n = 0, nv_target = 0, sweeps = 20;
+  int n = 0, nv_target = 0, sweeps = -1, iterations = 4000, seed = 1;    // sweeps -1: per mesh
   double scale = 1.0;
-  std::string out, rest;
+  std::string out, rest, kind = "icosphere";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> const char * {
@@ -140,12 +179,18 @@ int main(int argc, char **argv)
       }
       return argv[++i];
     };
-    if (a == "--n") n = std::atoi(value());
-    else if (a == "--nv") nv_target = std::atoi(value());
+    if (a == "--n") n = int_arg(a, value());
+    else if (a == "--nv") nv_target = int_arg(a, value());
     else if (a == "--out") out = value();
     else if (a == "--rest") rest = value();
-    else if (a == "--scale") scale = std::atof(value());
-    else if (a == "--smooth") sweeps = std::atoi(value());
+    else if (a == "--scale") scale = real_arg(a, value());
+    else if (a == "--smooth") {
+      sweeps = int_arg(a, value());
+      require(sweeps >= 0, "--smooth must be >= 0");
+    }
+    else if (a == "--mesh") kind = value();
+    else if (a == "--iterations") iterations = int_arg(a, value());
+    else if (a == "--seed") seed = int_arg(a, value());
     else if (a == "-h" || a == "--help") {
       usage(stdout);
       return 0;
@@ -155,11 +200,29 @@ int main(int argc, char **argv)
       return 2;
     }
   }
+  const bool spread = kind == "spread";
+  if (!spread && kind != "icosphere") {
+    std::fprintf(stderr, "rbc_mesh: --mesh must be icosphere or spread, not %s\n", kind.c_str());
+    return 2;
+  }
+  if (spread && (n != 0 || nv_target < 12)) {
+    std::fprintf(stderr, "rbc_mesh: --mesh spread needs --nv NV with NV >= 12 (not --n)\n");
+    return 2;
+  }
+  require(scale > 0, "--scale must be > 0");
+  require(iterations >= 0, "--iterations must be >= 0");
+  require(seed >= 0, "--seed must be >= 0");
+  require(!out.empty(), "--out FILE.mol is required");
+  require(spread || n > 0 || nv_target > 0, "--n N or --nv NV (> 0) is required");
+  if (sweeps < 0) sweeps = spread ? 0 : 20;
   if (n == 0 && nv_target > 0) n = mesh::frequency_for_vertices(nv_target);
-  if (n < 1 || out.empty() || !(scale > 0) || sweeps < 0) {
+  if ((!spread && n < 1) || out.empty() || !(scale > 0) || iterations < 0 || seed < 0) {
     usage(stderr);
     return 2;
   }
+  const std::string how = spread ? std::to_string(nv_target) + " spread vertices, " +
+          std::to_string(iterations) + " repulsion steps, seed " + std::to_string(seed)
+                                 : "frequency-" + std::to_string(n) + " geodesic sphere";
   if (rest.empty()) {
     rest = out;
     if (rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".mol") == 0) rest.resize(rest.size() - 4);
@@ -170,8 +233,11 @@ int main(int argc, char **argv)
   mesh::MeshStats st;
   try {
     const mesh::EvansFung ef;
-    m = mesh::icosphere(n);
-    mesh::map_biconcave(m, ef);
+    if (spread) m = mesh::spread_biconcave(nv_target, ef, iterations, (unsigned) seed);
+    else {
+      m = mesh::icosphere(n);
+      mesh::map_biconcave(m, ef);
+    }
     mesh::smooth_biconcave(m, ef, sweeps);
     mesh::scale_mesh(m, scale);
     build_topology(m);    // re-check: closed and consistently oriented
@@ -205,19 +271,28 @@ int main(int argc, char **argv)
     thmin = std::min(thmin, t);
     thmax = std::max(thmax, t);
   }
-  std::printf("rbc_mesh: frequency %d, %d smoothing sweeps, scale %g\n", n, sweeps, scale);
+  std::printf("rbc_mesh: %s, %d smoothing sweeps, scale %g\n", how.c_str(), sweeps, scale);
   std::printf("  vertices %d  edges %d  triangles %d  (V - E + F = %d)\n", m.nv(), m.ne(), m.nt(),
               m.nv() - m.ne() + m.nt());
   std::printf("  area      %10.4f   smooth surface %10.4f  (%+.2f%%)\n", r.area, A_s, 100 * (r.area / A_s - 1));
   std::printf("  volume    %10.4f   smooth surface %10.4f  (%+.2f%%)\n", r.volume, V_s, 100 * (r.volume / V_s - 1));
   std::printf("  edge      mean %.5f  min %.5f  max %.5f  std %.5f (%.1f%% of mean, max/min %.2f)\n",
               r.emean, r.emin, r.emax, r.estd, 100 * r.estd / r.emean, r.emax / r.emin);
-  std::printf("  edge estimate sqrt(4A/((2Nv-4) sqrt 3)) = %.5f\n", membrane::mean_edge_length(r.area, m.nv()));
+  const double l_eq = membrane::mean_edge_length(r.area, m.nv());
+  // bond wlc/pow maps mu0 with the mean edge; an uneven mesh has less area per edge than an
+  // equilateral one with that edge, so its affine shear modulus is mu0 (<l>/l_eq)^2
+  std::printf("  edge estimate sqrt(4A/((2Nv-4) sqrt 3)) = %.5f  (affine shear modulus "
+              "(mean/estimate)^2 = mu0 x %.4f)\n", l_eq, (r.emean / l_eq) * (r.emean / l_eq));
   std::printf("  diameter  %10.4f   thickness %.4f (smooth surface %.4f)  centre (%.2g %.2g %.2g)\n",
               r.diameter, r.thickness, T_s, r.centre[0], r.centre[1], r.centre[2]);
   std::printf("  theta0    min %+.4f  max %+.4f rad   (Fedosov sphere theta0 for this Nv: %.4f)\n",
               thmin, thmax, membrane::sphere_theta0(m.nv()));
-  if (!write_molecule(out, m, n, scale, sweeps) || !write_rest(rest, out, m, st)) {
+  std::vector<int> valence(m.nv(), 0);
+  for (int e : m.edge) ++valence[e];
+  int nval[4] = {0, 0, 0, 0};    // < 5 or > 7, 5, 6, 7
+  for (int c : valence) ++nval[c >= 5 && c <= 7 ? c - 4 : 0];
+  std::printf("  valence   5: %d  6: %d  7: %d  other: %d\n", nval[1], nval[2], nval[3], nval[0]);
+  if (!write_molecule(out, m, how, scale, sweeps) || !write_rest(rest, out, m, st)) {
     std::fprintf(stderr, "rbc_mesh: cannot write %s or %s\n", out.c_str(), rest.c_str());
     return 1;
   }

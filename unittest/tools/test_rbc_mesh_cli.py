@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""The mesh tool's command line (build/rbc_mesh): --mesh spread writes exactly --nv vertices with
+the topology of a closed triangulated sphere (E = 3V - 6, F = 2V - 4) and records its seed; the
+same seed gives the same file, another seed another mesh; bad arguments exit with status 2 and
+a message naming the argument, without writing a file.
+Usage: test_rbc_mesh_cli.py --tool build/rbc_mesh --workdir DIR"""
+import argparse
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
+from lbtest import Checks  # noqa: E402
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--tool", required=True)
+ap.add_argument("--workdir", required=True)
+a = ap.parse_args()
+os.makedirs(a.workdir, exist_ok=True)
+ck = Checks()
+
+
+def tool(*args):
+    return subprocess.run([a.tool] + [str(x) for x in args], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True)
+
+
+def counts(path):
+    n = {}
+    for line in open(path):
+        w = line.split()
+        if len(w) == 2 and w[1] in ("atoms", "bonds", "angles", "dihedrals"):
+            n[w[1]] = int(w[0])
+    return n
+
+
+mol = lambda name: os.path.join(a.workdir, name)
+r = tool("--mesh", "spread", "--nv", 100, "--seed", 3, "--iterations", 500, "--out", mol("s3.mol"))
+ck.check(r.returncode == 0, f"spread 100 vertices: exit {r.returncode} {r.stderr.strip()}")
+n = counts(mol("s3.mol"))
+ck.check(n == dict(atoms=100, bonds=294, angles=196, dihedrals=294), f"counts {n}")
+ck.check("seed 3" in open(mol("s3.mol")).readline(), "the molecule file's header records the seed")
+ck.check("valence" in r.stdout and "affine shear modulus" in r.stdout,
+         "the report has the valences and the affine shear modulus")
+ck.check(os.path.exists(mol("s3.rest")), "the rest file is written beside it")
+tool("--mesh", "spread", "--nv", 100, "--seed", 3, "--iterations", 500, "--out", mol("s3b.mol"))
+tool("--mesh", "spread", "--nv", 100, "--seed", 4, "--iterations", 500, "--out", mol("s4.mol"))
+body = lambda p: open(mol(p)).read().split("\n", 1)[1]
+ck.check(body("s3.mol") == body("s3b.mol"), "the same seed gives the same mesh")
+ck.check(body("s3.mol") != body("s4.mol"), "another seed gives another mesh")
+
+for args, msg in [(["--mesh", "spread", "--n", 8], "--mesh spread needs --nv NV"),
+                  (["--mesh", "spread", "--nv", 11], "--mesh spread needs --nv NV with NV >= 12"),
+                  (["--mesh", "cube", "--nv", 100], "--mesh must be icosphere or spread, not cube"),
+                  (["--mesh"], "--mesh needs a value"),
+                  (["--mesh", "spread", "--nv", 100, "--seed", -1], "--seed must be >= 0"),
+                  (["--nv", "6x0"], "--nv expects an integer, got '6x0'"),
+                  (["--nv", 100, "--scale", "big"], "--scale expects a number, got 'big'"),
+                  (["--nv", 100, "--scale", 0], "--scale must be > 0"),
+                  (["--nv", 100, "--smooth", -1], "--smooth must be >= 0")]:
+    out = mol("bad.mol")
+    if os.path.exists(out):
+        os.remove(out)
+    r = tool(*args, "--out", out) if args != ["--mesh"] else tool(*args)
+    ck.check(r.returncode == 2 and msg in r.stderr and not os.path.exists(out),
+             f"{' '.join(map(str, args))}: exit {r.returncode}, '{r.stderr.strip().splitlines()[0]}'")
+ck.finish()
