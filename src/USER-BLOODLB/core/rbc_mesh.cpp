@@ -17,6 +17,18 @@ namespace mesh {
 namespace {
 constexpr double PI = 3.14159265358979323846;
 
+// w = (b - a) x (c - a): twice the area vector of triangle (a, b, c)
+void tri_cross(const double *a, const double *b, const double *c, double w[3])
+{
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  w[0] = u[1] * v[2] - u[2] * v[1];
+  w[1] = u[2] * v[0] - u[0] * v[2];
+  w[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+double dot(const double *u, const double *v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+
 void normalise(double v[3])
 {
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -298,10 +310,8 @@ void smooth_biconcave(TriMesh &m, const EvansFung &ef, int sweeps, double step)
     // area-weighted vertex normals of the current mesh
     std::fill(nrm.begin(), nrm.end(), 0.0);
     for (int t = 0; t < m.nt(); ++t) {
-      const double *a = m.pos(m.tri[3 * t]), *b = m.pos(m.tri[3 * t + 1]), *c = m.pos(m.tri[3 * t + 2]);
-      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      double n[3];
+      tri_cross(m.pos(m.tri[3 * t]), m.pos(m.tri[3 * t + 1]), m.pos(m.tri[3 * t + 2]), n);
       for (int s = 0; s < 3; ++s)
         for (int d = 0; d < 3; ++d) nrm[3 * m.tri[3 * t + s] + d] += n[d];
     }
@@ -332,13 +342,12 @@ std::vector<int> sphere_hull(const std::vector<double> &u)
   const int np = (int) u.size() / 3;
   if (np < 4) throw std::runtime_error("sphere_hull: needs at least 4 points");
   auto P = [&](int i) { return &u[3 * i]; };
+  // > 0 when p is on the outer side of the plane of (a, b, c), counter-clockwise from outside
   auto orient = [&](int a, int b, int c, int p) {
-    const double *A = P(a), *B = P(b), *C = P(c), *Q = P(p);
-    const double e[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
-    const double f[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
-    const double g[3] = {Q[0] - A[0], Q[1] - A[1], Q[2] - A[2]};
-    return g[0] * (e[1] * f[2] - e[2] * f[1]) + g[1] * (e[2] * f[0] - e[0] * f[2]) +
-        g[2] * (e[0] * f[1] - e[1] * f[0]);
+    double w[3];
+    tri_cross(P(a), P(b), P(c), w);
+    const double g[3] = {P(p)[0] - P(a)[0], P(p)[1] - P(a)[1], P(p)[2] - P(a)[2]};
+    return dot(w, g);
   };
   // seed tetrahedron: 0, the point farthest from 0, the one farthest from their line, the one
   // farthest from their plane
@@ -351,11 +360,9 @@ std::vector<int> sphere_hull(const std::vector<double> &u)
   }
   best = -1;
   for (int i = 1; i < np; ++i) {
-    const double *A = P(0), *B = P(s[1]), *C = P(i);
-    const double e[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]};
-    const double f[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
-    const double c[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
-    const double d = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    double c[3];
+    tri_cross(P(0), P(s[1]), P(i), c);
+    const double d = dot(c, c);
     if (d > best) best = d, s[2] = i;
   }
   best = -1;
@@ -415,9 +422,9 @@ double corner_angle(const double *a, const double *b, const double *c)
 {
   const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return std::atan2(std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]),
-                    u[0] * v[0] + u[1] * v[1] + u[2] * v[2]);
+  double w[3];
+  tri_cross(a, b, c, w);
+  return std::atan2(std::sqrt(dot(w, w)), dot(u, v));
 }
 }    // namespace
 
@@ -597,11 +604,11 @@ TriMesh spread_biconcave(int nv, const EvansFung &ef, int iterations, unsigned s
   for (int t = 0; t < m.nt(); ++t) {
     const int *q = &m.tri[3 * t];
     const double *a = m.pos(q[0]), *b = m.pos(q[1]), *c = m.pos(q[2]);
-    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double nt[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    double ns[3];
-    biconcave_normal(ef, (eta[q[0]] + eta[q[1]] + eta[q[2]]) / 3.0, std::atan2(a[1] + b[1] + c[1], a[0] + b[0] + c[0]), ns);
-    if (nt[0] * ns[0] + nt[1] * ns[1] + nt[2] * ns[2] <= 0)
+    double nt[3], ns[3];
+    tri_cross(a, b, c, nt);
+    biconcave_normal(ef, (eta[q[0]] + eta[q[1]] + eta[q[2]]) / 3.0,
+                     std::atan2(a[1] + b[1] + c[1], a[0] + b[0] + c[0]), ns);
+    if (dot(nt, ns) <= 0)
       throw std::runtime_error("spread_biconcave: triangle " + std::to_string(t) + " faces inwards");
   }
   delaunay_flips(m);
