@@ -600,18 +600,24 @@ TriMesh spread_biconcave(int nv, const EvansFung &ef, int iterations, unsigned s
     u[3 * v + 2] = std::cos(eta[v]);
   }
   m.tri = sphere_hull(u);
-  // the map keeps orientation, so every triangle must still face outwards on the cell
-  for (int t = 0; t < m.nt(); ++t) {
-    const int *q = &m.tri[3 * t];
-    const double *a = m.pos(q[0]), *b = m.pos(q[1]), *c = m.pos(q[2]);
-    double nt[3], ns[3];
-    tri_cross(a, b, c, nt);
-    biconcave_normal(ef, (eta[q[0]] + eta[q[1]] + eta[q[2]]) / 3.0,
-                     std::atan2(a[1] + b[1] + c[1], a[0] + b[0] + c[0]), ns);
-    if (dot(nt, ns) <= 0)
-      throw std::runtime_error("spread_biconcave: triangle " + std::to_string(t) + " faces inwards");
-  }
+  // The map keeps orientation, so every triangle must face outwards on the cell, before the
+  // flips and after them (a flip across the sharply curved rim could fold a pair over).
+  auto check_outward = [&](const char *when) {
+    for (int t = 0; t < m.nt(); ++t) {
+      const int *q = &m.tri[3 * t];
+      const double *a = m.pos(q[0]), *b = m.pos(q[1]), *c = m.pos(q[2]);
+      double nt[3], ns[3];
+      tri_cross(a, b, c, nt);
+      biconcave_normal(ef, (eta[q[0]] + eta[q[1]] + eta[q[2]]) / 3.0,
+                       std::atan2(a[1] + b[1] + c[1], a[0] + b[0] + c[0]), ns);
+      if (dot(nt, ns) <= 0)
+        throw std::runtime_error("spread_biconcave: triangle " + std::to_string(t) +
+                                 " faces inwards " + when);
+    }
+  };
+  check_outward("after the hull");
   delaunay_flips(m);
+  check_outward("after the Delaunay flips");
   return m;
 }
 
