@@ -37,6 +37,7 @@ here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.normpath(os.path.join(here, "..", ".."))
 # the experimental data travel with the example (copied from the reference set, source in its header)
 CSV = os.path.join(here, "mills2004-rbc-stretching.csv")
+PNG = os.path.join(root, "doc", "img", "rbc_stretch.png")
 
 
 def read_experiment(path):
@@ -61,9 +62,12 @@ def mesh_nv(kind, nv):
     return nv if kind == "spread" else 10 * round(np.sqrt((nv - 2) / 10)) ** 2 + 2
 
 
-def suffix(kind):
-    """Log-name suffix: the default mesh has none."""
-    return "" if kind == "spread" else "_icosphere"
+def suffix(kind, nv=613):
+    """Log- and table-name suffix: the default cell (613 spread vertices) has none; another
+    spread count is _nv<count>, as in the resolution study (its seed-1 run is the same run)."""
+    if kind != "spread":
+        return "_icosphere"
+    return "" if nv == 613 else f"_nv{nv}"
 
 
 def run(a, mol, tag, forces=None, extra=(), np_=1, inp="in.rbc_stretch", log=True):
@@ -138,10 +142,12 @@ def ensemble_stats(members):
     return out
 
 
-def write_ensemble(path, members, seeds):
+def write_ensemble(path, members, seeds, nv=613):
     e = ensemble_stats(members)
     with open(path, "w") as f:
-        f.write(f"# examples/rbc_stretch/run.py: diameters (um) of {len(seeds)} meshes of 613 spread "
+        cmd = ("run.py" + ("" if nv == 613 else f" --nv {nv}") +
+               ("" if len(seeds) == 8 else f" --seeds {len(seeds)}"))
+        f.write(f"# examples/rbc_stretch/{cmd}: diameters (um) of {len(seeds)} meshes of {nv} spread "
                 f"vertices (rbc_mesh --mesh spread --seed 1..{len(seeds)}), each pulled along x: "
                 "ensemble min, mean, max, then every member\n")
         cols = ["F_pN"] + [f"{k}_{s}" for k in ("DA", "DT") for s in ("min", "mean", "max")] + \
@@ -159,6 +165,25 @@ def read_ensemble(path):
     for j, k in enumerate(("DA", "DT")):
         e[k + "_min"], e[k], e[k + "_max"] = d[:, 1 + 3 * j], d[:, 2 + 3 * j], d[:, 3 + 3 * j]
     return e
+
+
+def stored_curves(a, counts):
+    """Curves of earlier runs at these vertex counts: a spread ensemble's table if there is one
+    (rbc_stretch_ensemble[_nv<count>].csv), else the seed-1 log of that count."""
+    curves = []
+    for n in counts:
+        x = suffix(a.mesh, n)
+        ens = os.path.join(here, f"rbc_stretch_ensemble{x}.csv")
+        if a.mesh == "spread" and os.path.exists(ens):
+            e = read_ensemble(ens)
+            curves.append((f"{n} vertices, mean of {e['members']} meshes", e))
+            continue
+        main = mesh_nv(a.mesh, n) == mesh_nv(a.mesh, a.nv)
+        tag = f"rbc_stretch{x}" if main else f"rbc_stretch_nv{n}{suffix(a.mesh)}"
+        logs = sorted(glob.glob(os.path.join(here, f"log.*.{tag}.g++.1")), key=os.path.getmtime)
+        if logs:
+            curves.append((f"{mesh_nv(a.mesh, n)} vertices", from_log(logs[-1])))
+    return curves
 
 
 def plot(curves, exp, path):
@@ -185,7 +210,8 @@ def plot(curves, exp, path):
     ax.set_ylim(2, 19.5)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=6.5, loc="upper left", ncol=2, columnspacing=0.8, handlelength=1.6)
-    ax.set_title("Optical-tweezers stretching of a healthy RBC (quasi-static, no fluid)", fontsize=9)
+    ax.set_title("Optical-tweezers stretching of a healthy RBC (quasi-static, no fluid; dark bands:\n"
+                 "smallest to largest over the meshes of an ensemble)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     print(f"wrote {path}")
@@ -210,34 +236,26 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="LAMMPS runs at once (ensemble, studies)")
     ap.add_argument("--plot-only", action="store_true",
                     help="redraw the figure from the logs in this directory, run nothing")
-    ap.add_argument("--png", default=os.path.join(root, "doc", "img", "rbc_stretch.png"))
+    ap.add_argument("--png", default=PNG)
     a = ap.parse_args()
     exp = read_experiment(CSV)
     if a.plot_only:
-        curves = []
-        x = suffix(a.mesh)
-        ens = os.path.join(here, "rbc_stretch_ensemble.csv")
-        tags = [(f"rbc_stretch{x}", f"{mesh_nv(a.mesh, a.nv)} vertices")]
-        if a.mesh == "spread" and os.path.exists(ens):
-            e = read_ensemble(ens)
-            curves.append((f"613 vertices, mean of {e['members']} meshes (band: min-max)", e))
-            tags = []
-        tags += [(f"rbc_stretch_nv162{x}", "162 vertices"), (f"rbc_stretch_nv2562{x}", "2562 vertices")]
-        for tag, n in tags:
-            logs = sorted(glob.glob(os.path.join(here, f"log.*.{tag}.g++.1")), key=os.path.getmtime)
-            if logs:
-                curves.append((n, from_log(logs[-1])))
-        plot(curves, exp, a.png)
+        x = suffix(a.mesh, a.nv)
+        if x and a.png == PNG:
+            a.png = PNG[:-4] + x + ".png"
+        plot(stored_curves(a, [a.nv, 162, 2562]), exp, a.png)
         return 0
 
-    x = suffix(a.mesh)
+    x, x0 = suffix(a.mesh, a.nv), suffix(a.mesh)
+    if x and a.png == PNG:    # the doc's figure is the default cell's
+        a.png = PNG[:-4] + x + ".png"
     print(make_mesh(a.rbc_mesh, a.nv, os.path.join(here, "rbc.mol"), a.mesh))
     sim, wall, log = run(a, "rbc.mol", f"rbc_stretch{x}", np_=a.np)
     nv = mesh_nv(a.mesh, a.nv)
     print(f"log: {log}\nwall time {wall:.1f} s")
     nout = compare(sim, exp, f"{nv} vertices ({a.mesh}), quasi-static (FIRE, force 2-norm < 1e-8 "
                    "= 1e-5 pN)")
-    with open(os.path.join(here, f"rbc_stretch.nv{nv}{x}.csv"), "w") as f:
+    with open(os.path.join(here, f"rbc_stretch.nv{nv}{x0}.csv"), "w") as f:
         f.write("# examples/rbc_stretch/run.py: diameters (um) against force; H = thickness, "
                 "dA, dV = |A/A0 - 1|, |V/V0 - 1|\n")
         keys = ["F_pN", "DA", "DT", "H", "dA", "dV", "fnorm"]
@@ -249,9 +267,9 @@ def main():
         members = seed_ensemble(a, sim, exp)
         e = ensemble_stats(members)
         nout = compare(e, exp, f"mean of the {a.seeds} meshes: the validation")
-        write_ensemble(os.path.join(here, "rbc_stretch_ensemble.csv"), members,
-                       list(range(1, a.seeds + 1)))
-        curves = [(f"{nv} vertices, mean of {a.seeds} meshes (band: min-max)", e)]
+        write_ensemble(os.path.join(here, f"rbc_stretch_ensemble{x}.csv"), members,
+                       list(range(1, a.seeds + 1)), nv)
+        curves = [(f"{nv} vertices, mean of {a.seeds} meshes", e)]
 
     if a.check:
         # (1) the same minimum from rest by a different minimizer: the state at the largest force
@@ -273,7 +291,7 @@ def main():
         for n in (162, 642, 2562):
             mol = f"rbc{n}.mol"
             make_mesh(a.rbc_mesh, n, os.path.join(here, mol), a.mesh)
-            s, w, _ = run(a, mol, f"rbc_stretch_nv{n}{x}")
+            s, w, _ = run(a, mol, f"rbc_stretch_nv{n}{x0}")
             nout_n = compare(s, exp, f"{n} vertices ({w:.0f} s)")
             table.append((n, s, w, nout_n))
             if n != nv:
@@ -285,7 +303,7 @@ def main():
               f"D_T {exp['DT_mean_um'][j]:.2f} [{exp['DT_min_um'][j]:.2f}, {exp['DT_max_um'][j]:.2f}])")
         print(f"{'Nv':>5} {'D_A':>7} {'D_T':>7} {'dD_A vs 2562':>13} {'dD_T vs 2562':>13} "
               f"{'out of range':>13} {'wall (s)':>9} {'minimizer steps':>16}")
-        with open(os.path.join(here, f"resolutions{x}.csv"), "w") as f:
+        with open(os.path.join(here, f"resolutions{x0}.csv"), "w") as f:
             f.write("nv,DA_um,DT_um,points_out_of_range,wall_s,steps\n")
             for n, s, w, no in table:
                 print(f"{n:5d} {s['DA'][j]:7.3f} {s['DT'][j]:7.3f} {s['DA'][j] - ref['DA'][j]:+13.3f} "
@@ -299,12 +317,8 @@ def main():
         discretisation(a, sim, exp)
 
     if not a.resolutions:
-        # the other resolutions from the logs of the last --resolutions run, if any
-        for n in (162, 2562):
-            logs = sorted(glob.glob(os.path.join(here, f"log.*.rbc_stretch_nv{n}{x}.g++.1")),
-                          key=os.path.getmtime)
-            if logs and n != nv:
-                curves.append((f"{n} vertices", from_log(logs[-1])))
+        # the other resolutions from the tables and logs of earlier runs, if any
+        curves += stored_curves(a, [n for n in (162, 2562) if n != nv])
 
     plot(curves, exp, a.png)
     return nout

@@ -10,6 +10,7 @@ examples/rbc_stretch/in.rbc_stretch:
   the range);
 * the mesh noise is bounded: at 19.3 pN the members' D_T agree within 0.1 um, and at every
   force their D_A within 2%."""
+import concurrent.futures
 import os
 import shutil
 import subprocess
@@ -39,22 +40,30 @@ def counts(mol):
     return n
 
 
-members, coords = [], []
-for seed in range(1, 9):
+def stretch(seed):
+    """Mesh the cell with `seed`, pull it through `forces`: one array per STRETCH key."""
     mol = f"spread613_s{seed}.mol"
     subprocess.run([a.rbc_mesh, "--mesh", "spread", "--nv", "613", "--seed", str(seed), "--out",
                     os.path.join(a.workdir, mol)], check=True, stdout=subprocess.PIPE)
-    n = counts(mol)
-    ck.check(n == dict(atoms=613, bonds=1833, angles=1222, dihedrals=1833),
-             f"seed {seed}: {n} (613 vertices, 3 Nv - 6 edges, 2 Nv - 4 triangles)")
-    coords.append(open(os.path.join(a.workdir, mol)).read().split("Coords")[1].split("Types")[0])
     s = (f"variable mol index {mol}\nvariable pot index rbc_healthy.micro\n"
          f"variable F index {' '.join(str(f) for f in forces)}\n" + base)
     out = run_lammps(a.lmp, a.workdir, s, f"spread_s{seed}")
     rows = [l.split() for l in out.splitlines() if l.startswith("STRETCH")]
     # STRETCH key value key value ... -> one array per key over the forces
-    members.append({rows[0][k]: np.array([float(r[k + 1]) for r in rows])
-                    for k in range(1, len(rows[0]) - 1, 2)})
+    return mol, {rows[0][k]: np.array([float(r[k + 1]) for r in rows])
+                 for k in range(1, len(rows[0]) - 1, 2)}
+
+
+# two serial runs at a time: ctest runs the tests one after another on a 2-core machine
+with concurrent.futures.ThreadPoolExecutor(max_workers=2) as ex:
+    results = list(ex.map(stretch, range(1, 9)))
+members, coords = [], []
+for seed, (mol, m) in enumerate(results, start=1):
+    n = counts(mol)
+    ck.check(n == dict(atoms=613, bonds=1833, angles=1222, dihedrals=1833),
+             f"seed {seed}: {n} (613 vertices, 3 Nv - 6 edges, 2 Nv - 4 triangles)")
+    coords.append(open(os.path.join(a.workdir, mol)).read().split("Coords")[1].split("Types")[0])
+    members.append(m)
 ck.check(len(set(coords)) == 8, f"{len(set(coords))} different meshes from 8 seeds")
 
 for i, F in enumerate(forces[1:], start=1):
