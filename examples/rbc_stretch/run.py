@@ -111,6 +111,17 @@ def from_log(path):
         return parse("\n".join(l for l in f if l.startswith("STRETCH")))
 
 
+def points_outside(sim, exp):
+    """How many of sim's diameters (D_A and D_T at each force) lie outside the experimental
+    range at the nearest experimental force."""
+    n = 0
+    for i, F in enumerate(sim["F_pN"]):
+        j = int(np.argmin(abs(exp["force_pN"] - F)))
+        for k in ("DA", "DT"):
+            n += not exp[k + "_min_um"][j] <= sim[k][i] <= exp[k + "_max_um"][j]
+    return n
+
+
 def compare(sim, exp, title):
     print(f"\n{title}")
     print(f"{'F (pN)':>7} | {'D_A sim':>8} {'exp mean':>8} {'exp range':>15} {'':>3} | "
@@ -339,11 +350,7 @@ def seed_ensemble(a, sim, exp):
         futs = [ex.submit(run, a, mol, "seed", log=False) for mol in jobs]
         members = [sim] + [f.result()[0] for f in futs]
     for seed, m in enumerate(members, start=1):
-        nout = 0
-        for i, F in enumerate(m["F_pN"]):
-            j = int(np.argmin(abs(exp["force_pN"] - F)))
-            for k in ("DA", "DT"):
-                nout += not exp[k + "_min_um"][j] <= m[k][i] <= exp[k + "_max_um"][j]
+        nout = points_outside(m, exp)
         print(f"  seed {seed}: D_T at 19.3 / 108.9 / 192.7 pN "
               + " / ".join(f"{m['DT'][list(m['F_pN']).index(F)]:.3f}" for F in (19.3, 108.9, 192.7))
               + f" um; points outside the range {nout} of {2 * len(m['F_pN'])}")
@@ -437,8 +444,8 @@ def discretisation(a, sim, exp):
           f"{'D_T over the ensemble':>26} {'exp range':>15} |" +
           (" D_T, " + ", ".join(others) if others else ""))
     print(f"{'':>7} | {'min':>8} {'mean':>8} {'max':>8} {'':>15} | {'min':>8} {'mean':>8} {'max':>8}")
-    out = {n: 0 for n in res}
-    out_mean = 0
+    out = {n: points_outside(res[n], exp) for n in res}
+    out_mean = points_outside(dict(mean, F_pN=f), exp)
     rows = []
     for i, j in enumerate(ex_i):
         line = f"{f[i]:7.1f} |"
@@ -446,9 +453,6 @@ def discretisation(a, sim, exp):
             lo, hi = exp[k + "_min_um"][j], exp[k + "_max_um"][j]
             line += (f" {ens[k][:, i].min():8.3f} {mean[k][i]:8.3f} {ens[k][:, i].max():8.3f} "
                      f"[{lo:6.3f}, {hi:6.3f}] |")
-            out_mean += not lo <= mean[k][i] <= hi
-            for n in res:
-                out[n] += not lo <= res[n][k][i] <= hi
         if others:
             line += " " + ", ".join(f"{res[n]['DT'][i]:.3f}" for n in others)
         print(line)
