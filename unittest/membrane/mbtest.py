@@ -106,3 +106,32 @@ def read_dump(path):
 def energies(output, key="E="):
     """Values printed by `print "E= $(pe:%.17g)"` lines, in order."""
     return [float(l.split()[1]) for l in output.splitlines() if l.startswith(key)]
+
+
+def molecule_counts(path):
+    """The header counts of a LAMMPS molecule file: {'atoms': n, 'bonds': n, ...}."""
+    n = {}
+    for line in open(path):
+        w = line.split()
+        if len(w) == 2 and w[1] in ("atoms", "bonds", "angles", "dihedrals"):
+            n[w[1]] = int(w[0])
+    return n
+
+
+def stretch_rows(output):
+    """The STRETCH lines of examples/rbc_stretch/in.rbc_stretch ("STRETCH key value key value
+    ...") as a list of dicts, one per force."""
+    rows = []
+    for line in output.splitlines():
+        if line.startswith("STRETCH"):
+            w = line.split()
+            rows.append({w[k]: float(w[k + 1]) for k in range(1, len(w) - 1, 2)})
+    return rows
+
+
+def mills_data():
+    """Mills et al. 2004 (the copy kept with examples/rbc_stretch): rows of force, D_T mean, min,
+    max, D_A mean, min, max, as in the file's columns."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples",
+                        "rbc_stretch", "mills2004-rbc-stretching.csv")
+    return np.loadtxt([l for l in open(path) if not l.startswith("#")][1:], delimiter=",")

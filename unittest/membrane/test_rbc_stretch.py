@@ -16,7 +16,7 @@ import shutil
 
 import numpy as np
 
-from mbtest import Checks, make_mesh, parse_args, run_lammps
+from mbtest import Checks, make_mesh, mills_data, parse_args, run_lammps, stretch_rows
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.join(here, "..", "..")
@@ -32,13 +32,7 @@ def stretch(name, forces, pot="rbc_healthy.micro", extra=""):
     """Run the example's input on `forces` (pN); returns a list of dicts, one per force."""
     s = (f"variable mol index {mol}\nvariable pot index {pot}\n"
          f"variable F index {' '.join(str(f) for f in forces)}\n{extra}" + base)
-    out = run_lammps(a.lmp, a.workdir, s, name)
-    rows = []
-    for l in out.splitlines():
-        if l.startswith("STRETCH"):
-            w = l.split()
-            rows.append({w[k]: float(w[k + 1]) for k in range(1, len(w) - 1, 2)})
-    return rows
+    return stretch_rows(run_lammps(a.lmp, a.workdir, s, name))
 
 
 def scaled_pot(name, s=1.0, temp=None):
@@ -57,8 +51,7 @@ def scaled_pot(name, s=1.0, temp=None):
 
 
 # experimental mean and range (Mills et al. 2004; the copy kept with examples/rbc_stretch)
-exp_csv = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "rbc_stretch", "mills2004-rbc-stretching.csv")
-exp = np.loadtxt([l for l in open(exp_csv) if not l.startswith("#")][1:], delimiter=",")
+exp = mills_data()
 
 xyz = []
 with open(os.path.join(a.workdir, mol)) as f:

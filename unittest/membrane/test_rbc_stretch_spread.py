@@ -17,7 +17,7 @@ import subprocess
 
 import numpy as np
 
-from mbtest import Checks, parse_args, run_lammps
+from mbtest import Checks, mills_data, molecule_counts, parse_args, run_lammps, stretch_rows
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.join(here, "..", "..")
@@ -26,18 +26,8 @@ ck = Checks()
 shutil.copy(os.path.join(root, "potentials", "rbc_healthy.micro"), a.workdir)
 with open(os.path.join(root, "examples", "rbc_stretch", "in.rbc_stretch")) as f:
     base = f.read()
-exp_csv = os.path.join(root, "examples", "rbc_stretch", "mills2004-rbc-stretching.csv")
-exp = np.loadtxt([l for l in open(exp_csv) if not l.startswith("#")][1:], delimiter=",")
+exp = mills_data()
 forces = [0, 16.0, 19.3, 47.2, 108.9, 192.7]
-
-
-def counts(mol):
-    n = {}
-    for line in open(os.path.join(a.workdir, mol)):
-        w = line.split()
-        if len(w) == 2 and w[1] in ("atoms", "bonds", "angles", "dihedrals"):
-            n[w[1]] = int(w[0])
-    return n
 
 
 def stretch(seed):
@@ -47,11 +37,8 @@ def stretch(seed):
                     os.path.join(a.workdir, mol)], check=True, stdout=subprocess.PIPE)
     s = (f"variable mol index {mol}\nvariable pot index rbc_healthy.micro\n"
          f"variable F index {' '.join(str(f) for f in forces)}\n" + base)
-    out = run_lammps(a.lmp, a.workdir, s, f"spread_s{seed}")
-    rows = [l.split() for l in out.splitlines() if l.startswith("STRETCH")]
-    # STRETCH key value key value ... -> one array per key over the forces
-    return mol, {rows[0][k]: np.array([float(r[k + 1]) for r in rows])
-                 for k in range(1, len(rows[0]) - 1, 2)}
+    rows = stretch_rows(run_lammps(a.lmp, a.workdir, s, f"spread_s{seed}"))
+    return mol, {k: np.array([r[k] for r in rows]) for k in rows[0]}    # one array per key
 
 
 # two serial runs at a time: ctest runs the tests one after another on a 2-core machine
@@ -59,7 +46,7 @@ with concurrent.futures.ThreadPoolExecutor(max_workers=2) as ex:
     results = list(ex.map(stretch, range(1, 9)))
 members, coords = [], []
 for seed, (mol, m) in enumerate(results, start=1):
-    n = counts(mol)
+    n = molecule_counts(os.path.join(a.workdir, mol))
     ck.check(n == dict(atoms=613, bonds=1833, angles=1222, dihedrals=1833),
              f"seed {seed}: {n} (613 vertices, 3 Nv - 6 edges, 2 Nv - 4 triangles)")
     coords.append(open(os.path.join(a.workdir, mol)).read().split("Coords")[1].split("Types")[0])

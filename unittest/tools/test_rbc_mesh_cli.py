@@ -9,8 +9,8 @@ import os
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
-from lbtest import Checks  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "membrane"))
+from mbtest import Checks, molecule_counts  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--tool", required=True)
@@ -25,19 +25,10 @@ def tool(*args):
                           stderr=subprocess.PIPE, text=True)
 
 
-def counts(path):
-    n = {}
-    for line in open(path):
-        w = line.split()
-        if len(w) == 2 and w[1] in ("atoms", "bonds", "angles", "dihedrals"):
-            n[w[1]] = int(w[0])
-    return n
-
-
 mol = lambda name: os.path.join(a.workdir, name)
 r = tool("--mesh", "spread", "--nv", 100, "--seed", 3, "--iterations", 500, "--out", mol("s3.mol"))
 ck.check(r.returncode == 0, f"spread 100 vertices: exit {r.returncode} {r.stderr.strip()}")
-n = counts(mol("s3.mol"))
+n = molecule_counts(mol("s3.mol"))
 ck.check(n == dict(atoms=100, bonds=294, angles=196, dihedrals=294), f"counts {n}")
 ck.check("seed 3" in open(mol("s3.mol")).readline(), "the molecule file's header records the seed")
 ck.check("valence" in r.stdout and "affine shear modulus" in r.stdout,
