@@ -37,6 +37,7 @@
 #include "utils.h"
 
 #include "bloodlb_membrane_args.h"
+#include "vec3.h"
 
 #include <algorithm>
 #include <array>
@@ -248,8 +249,7 @@ void FixBloodlbMorse::build_triangles()
       for (std::size_t k = 0; k < tri_.size(); k += 3)
         for (int e = 0; e < 3; ++e) {
           const double *a = &x0all[3 * tri_[k + e]], *b = &x0all[3 * tri_[k + (e + 1) % 3]];
-          lmax = std::max(lmax, std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                                          (a[2] - b[2]) * (a[2] - b[2])));
+          lmax = std::max(lmax, bloodlb::vec3::distance(a, b));
         }
     }
     if (!(lmax > 0.0))
@@ -325,8 +325,7 @@ void FixBloodlbMorse::check_edges()
       }
       for (int e = 0; e < 3; ++e) {
         const double *a = x[v[e]], *b = x[v[(e + 1) % 3]];
-        const double l = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                                   (a[2] - b[2]) * (a[2] - b[2]));
+        const double l = bloodlb::vec3::distance(a, b);
         if (l > lmax_)
           error->one(FLERR, "Fix bloodlb/morse: a triangle edge of atom {} is {:.6g} long at step {}, more than "
                             "lmax = {:.6g}, so NPs near it could be missed: give a larger 'lmax'", tag[i], l,

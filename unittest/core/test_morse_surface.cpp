@@ -2,14 +2,17 @@
 // Voronoi region against brute force and central differences, the balance of its gradients
 // (no net force or torque), its continuity across region boundaries; the shifted Morse and its
 // Moreau envelope against finite differences, and the stability of an explicit overdamped step
-// with each at the paper's stiffness.
+// with each at the paper's stiffness; the signed distance (pseudo-normal sign) against the exact
+// one of a cube in every region and against the winding number on a biconcave cell.
 #include "morse_surface.h"
+#include "rbc_mesh.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 using namespace bloodlb::morse;
 
@@ -299,4 +302,216 @@ TEST(MorseSurface, ExplicitStepStableOnlyWithTheEnvelope)
   // the discrete fixed point: the drive's step taken after the implicit Morse step
   EXPECT_NEAR(r_env, y_eq - lambda * F, 1e-12);
   EXPECT_GT(r_env, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inside or outside a closed cell: the signed distance (pseudo-normal sign) and the winding
+// number.
+namespace {
+struct Surf {
+  std::vector<double> x;
+  std::vector<int> tri;
+  std::vector<const double *> pos;
+  void finish()
+  {
+    pos.resize(x.size() / 3);
+    for (std::size_t v = 0; v < pos.size(); ++v) pos[v] = &x[3 * v];
+  }
+  int nt() const { return (int) tri.size() / 3; }
+};
+
+// the cube [-1, 1]^3, each face split along a diagonal, counter-clockwise from outside: its
+// vertices join 3 faces through 3..6 triangles of corner angles pi/2 and pi/4, so only the
+// angle weighting makes the vertex pseudo-normal the cube's diagonal
+Surf cube()
+{
+  Surf s;
+  for (int k = 0; k < 8; ++k)
+    for (int d = 0; d < 3; ++d) s.x.push_back((k >> d) & 1 ? 1.0 : -1.0);
+  // each face as a quad (a, b, c, d) counter-clockwise from outside
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int f = 0; f < 6; ++f) {
+    const int *q = quads[f];
+    // alternate the diagonal so that vertices differ in their triangle counts
+    if (f % 2 == 0) s.tri.insert(s.tri.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+    else s.tri.insert(s.tri.end(), {q[0], q[1], q[3], q[1], q[2], q[3]});
+  }
+  s.finish();
+  return s;
+}
+
+// exact signed distance to the cube [-1, 1]^3
+double cube_sdf(const double p[3])
+{
+  double out = 0.0, m = -1e300;
+  for (int d = 0; d < 3; ++d) {
+    const double e = std::fabs(p[d]) - 1.0;
+    out += e > 0.0 ? e * e : 0.0;
+    m = std::max(m, e);
+  }
+  return m > 0.0 ? std::sqrt(out) : m;
+}
+}    // namespace
+
+TEST(MorseSurface, CubeSignedDistanceIsExactInEveryRegion)
+{
+  const Surf s = cube();
+  // the closed cube itself: winding number 1 at the centre, 0 far away
+  const double c0[3] = {0.1, -0.2, 0.3}, far[3] = {5.0, 0.3, -0.2};
+  EXPECT_NEAR(winding_number(c0, s.nt(), s.tri.data(), s.pos.data()), 1.0, 1e-12);
+  EXPECT_NEAR(winding_number(far, s.nt(), s.tri.data(), s.pos.data()), 0.0, 1e-12);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.6, 1.6);
+  int hits[3] = {0, 0, 0}, inside = 0;    // face, edge, vertex regions of the closest triangle
+  for (int k = 0; k < 20000; ++k) {
+    double p[3] = {u(rng), u(rng), u(rng)};
+    const double exact = cube_sdf(p);
+    if (std::fabs(exact) < 1e-6) continue;
+    const SignedClosest r = signed_closest(p, s.nt(), s.tri.data(), s.pos.data());
+    ASSERT_NEAR(r.s(), exact, 1e-12) << "at " << p[0] << " " << p[1] << " " << p[2] << " region " << r.c.region;
+    const double wn = winding_number(p, s.nt(), s.tri.data(), s.pos.data());
+    ASSERT_NEAR(wn, exact < 0.0 ? 1.0 : 0.0, 1e-9);
+    hits[r.c.region == FACE ? 0 : (r.c.region <= EDGE20 ? 1 : 2)]++;
+    inside += exact < 0.0;
+  }
+  // every kind of feature was the closest many times, inside and outside
+  EXPECT_GT(hits[0], 1000);
+  EXPECT_GT(hits[1], 1000);
+  EXPECT_GT(hits[2], 500);
+  EXPECT_GT(inside, 1000);
+}
+
+TEST(MorseSurface, TetrahedronSignAtSharpEdgesAndVertices)
+{
+  // a regular tetrahedron turns by 109.5 degrees at its edges: outside an edge, p - c can make
+  // an obtuse angle with one face's normal, so only the pseudo-normal gives the sign there.
+  // Independent sign: inside iff p is below all four face planes (convex solid).
+  Surf s;
+  s.x = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+  s.tri = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+  s.finish();
+  double nrm[4][3], off[4];
+  for (int t = 0; t < 4; ++t) {
+    const double *a = s.pos[s.tri[3 * t]], *b = s.pos[s.tri[3 * t + 1]], *c = s.pos[s.tri[3 * t + 2]];
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double *n = nrm[t];
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int d = 0; d < 3; ++d) n[d] /= l;
+    off[t] = n[0] * a[0] + n[1] * a[1] + n[2] * a[2];
+    ASSERT_GT(off[t], 0.0);    // outward: the centre is below every face
+  }
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  int hits[3] = {0, 0, 0}, inside = 0, obtuse = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    double hmax = -1e300;
+    for (int t = 0; t < 4; ++t) hmax = std::max(hmax, nrm[t][0] * p[0] + nrm[t][1] * p[1] + nrm[t][2] * p[2] - off[t]);
+    if (std::fabs(hmax) < 1e-9) continue;
+    const SignedClosest r = signed_closest(p, s.nt(), s.tri.data(), s.pos.data());
+    ASSERT_EQ(r.s() < 0.0, hmax < 0.0) << "region " << r.c.region;
+    if (hmax < 0.0) EXPECT_NEAR(r.s(), hmax, 1e-12);    // inside a convex solid: the nearest plane
+    const double wn = winding_number(p, s.nt(), s.tri.data(), s.pos.data());
+    ASSERT_NEAR(wn, hmax < 0.0 ? 1.0 : 0.0, 1e-9);
+    // p - c against the closest triangle's own normal: obtuse where a face normal alone errs
+    const double *n = nrm[r.t];
+    obtuse += hmax > 0.0 && (p[0] - r.c.c[0]) * n[0] + (p[1] - r.c.c[1]) * n[1] + (p[2] - r.c.c[2]) * n[2] < 0.0;
+    hits[r.c.region == FACE ? 0 : (r.c.region <= EDGE20 ? 1 : 2)]++;
+    inside += hmax < 0.0;
+  }
+  EXPECT_GT(hits[0], 1000);
+  EXPECT_GT(hits[1], 1000);
+  EXPECT_GT(hits[2], 1000);
+  EXPECT_GT(inside, 500);
+  EXPECT_GT(obtuse, 500);    // the case that makes this test able to fail
+}
+
+TEST(MorseSurface, BiconcaveSignAgreesWithWindingNumber)
+{
+  // a 642-vertex RBC: concave dimples, convex rim; points in a thin shell around the surface
+  bloodlb::mesh::TriMesh m = bloodlb::mesh::icosphere(8);
+  bloodlb::mesh::map_biconcave(m, bloodlb::mesh::EvansFung());
+  Surf s;
+  s.x = m.x;
+  s.tri = m.tri;
+  s.finish();
+  // unit normals of the triangles and (unweighted) of the vertices, to aim points at features
+  std::vector<double> tn(3 * s.nt()), vn(s.x.size(), 0.0);
+  for (int t = 0; t < s.nt(); ++t) {
+    const double *a = s.pos[s.tri[3 * t]], *b = s.pos[s.tri[3 * t + 1]], *c = s.pos[s.tri[3 * t + 2]];
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int d = 0; d < 3; ++d) {
+      tn[3 * t + d] = n[d] / l;
+      for (int v = 0; v < 3; ++v) vn[3 * s.tri[3 * t + v] + d] += n[d] / l;
+    }
+  }
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0), h(-0.15, 0.15), jitter(-0.003, 0.003);
+  int hits[3] = {0, 0, 0}, inside = 0, n = 0;
+  for (int k = 0; k < 3000; ++k) {
+    // off a random point of a triangle along its normal, off an edge midpoint along the mean
+    // of its two normals, or off a vertex along its mean normal, with a little jitter
+    double q[3], dir[3];
+    const int kind = k % 3;
+    if (kind == 0) {
+      const int t = (int) (u(rng) * s.nt()) % s.nt();
+      double w0 = u(rng), w1 = u(rng);
+      if (w0 + w1 > 1.0) w0 = 1.0 - w0, w1 = 1.0 - w1;
+      const double *a = s.pos[s.tri[3 * t]], *b = s.pos[s.tri[3 * t + 1]], *c = s.pos[s.tri[3 * t + 2]];
+      for (int d = 0; d < 3; ++d) q[d] = w0 * a[d] + w1 * b[d] + (1.0 - w0 - w1) * c[d], dir[d] = tn[3 * t + d];
+    } else if (kind == 1) {
+      const int e = (int) (u(rng) * m.ne()) % m.ne();
+      const int *dq = &m.dihedral[4 * e];
+      // triangles (i,j,k) and (k,j,l): find their indices by their normals' sum via vertices
+      double na[3], nb[3];
+      auto tri_normal = [&](int i, int j, int l, double *out) {
+        const double *a = s.pos[i], *b = s.pos[j], *c = s.pos[l];
+        const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        out[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        out[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        out[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        const double ll = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
+        for (int d = 0; d < 3; ++d) out[d] /= ll;
+      };
+      tri_normal(dq[0], dq[1], dq[2], na);
+      tri_normal(dq[2], dq[1], dq[3], nb);
+      for (int d = 0; d < 3; ++d) q[d] = 0.5 * (s.pos[dq[1]][d] + s.pos[dq[2]][d]), dir[d] = na[d] + nb[d];
+    } else {
+      const int v = (int) (u(rng) * m.nv()) % m.nv();
+      for (int d = 0; d < 3; ++d) q[d] = s.pos[v][d], dir[d] = vn[3 * v + d];
+    }
+    const double dl = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    const double hh = h(rng);
+    double p[3];
+    for (int d = 0; d < 3; ++d) p[d] = q[d] + hh * dir[d] / dl + jitter(rng);
+    const double wn = winding_number(p, s.nt(), s.tri.data(), s.pos.data());
+    ASSERT_TRUE(std::fabs(wn) < 1e-9 || std::fabs(wn - 1.0) < 1e-9) << wn;
+    const SignedClosest r = signed_closest(p, s.nt(), s.tri.data(), s.pos.data());
+    if (r.c.d < 1e-9) continue;
+    ASSERT_EQ(r.s() < 0.0, wn > 0.5) << "triangle " << r.t << " region " << r.c.region << " d " << r.c.d;
+    // the same sign from the triangles sharing a vertex with the closest one only (a
+    // neighbourhood, as fix bloodlb/morse has)
+    std::vector<int> near;
+    for (int q = 0; q < s.nt(); ++q) {
+      bool shares = false;
+      for (int v = 0; v < 3; ++v)
+        for (int w = 0; w < 3; ++w) shares = shares || s.tri[3 * q + v] == s.tri[3 * r.t + w];
+      if (shares) near.insert(near.end(), &s.tri[3 * q], &s.tri[3 * q] + 3);
+    }
+    const double sign_local = pseudo_normal_sign(p, r.c, &s.tri[3 * r.t], (int) near.size() / 3, near.data(), s.pos.data());
+    EXPECT_EQ(sign_local, r.sign);
+    hits[r.c.region == FACE ? 0 : (r.c.region <= EDGE20 ? 1 : 2)]++;
+    inside += wn > 0.5;
+    n++;
+  }
+  EXPECT_GT(hits[0], 300);
+  EXPECT_GT(hits[1], 300);
+  EXPECT_GT(hits[2], 300);
+  EXPECT_GT(inside, n / 4);
+  EXPECT_LT(inside, 3 * n / 4);
 }

@@ -1,4 +1,5 @@
 #include "membrane.h"
+#include "vec3.h"
 
 #include <cmath>
 
@@ -6,28 +7,10 @@ namespace bloodlb {
 namespace membrane {
 
 namespace {
-inline void sub(const double a[3], const double b[3], double r[3])
-{
-  r[0] = a[0] - b[0];
-  r[1] = a[1] - b[1];
-  r[2] = a[2] - b[2];
-}
-inline double dot(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline void cross(const double a[3], const double b[3], double r[3])
-{
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
-inline void scale(double s, const double a[3], double r[3])
-{
-  r[0] = s * a[0];
-  r[1] = s * a[1];
-  r[2] = s * a[2];
-}
+using vec3::cross;
+using vec3::dot;
+using vec3::scale;
+using vec3::sub;
 
 // dU_wlc/dl in units of kBT/p: 1/(4(1-x)^2) - 1/4 + x (derived from U_wlc; matches formulas.md)
 inline double wlc_shape(double x)

@@ -1,4 +1,5 @@
 #include "morse_surface.h"
+#include "vec3.h"
 
 #include <cmath>
 
@@ -6,13 +7,8 @@ namespace bloodlb {
 namespace morse {
 
 namespace {
-inline double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline void sub(const double *a, const double *b, double *r)
-{
-  r[0] = a[0] - b[0];
-  r[1] = a[1] - b[1];
-  r[2] = a[2] - b[2];
-}
+using vec3::dot;
+using vec3::sub;
 
 // closest point of segment (a, b) to p as the weight t of b (c = (1-t) a + t b)
 double segment_t(const double p[3], const double a[3], const double b[3])
@@ -40,8 +36,8 @@ void finish(const double p[3], const double *x[3], Closest &r)
     double e1[3], e2[3];
     sub(x[1], x[0], e1);
     sub(x[2], x[0], e2);
-    const double nn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                          e1[0] * e2[1] - e1[1] * e2[0]};
+    double nn[3];
+    vec3::cross(e1, e2, nn);
     const double l = std::sqrt(dot(nn, nn));
     for (int d = 0; d < 3; ++d) r.n[d] = l > 0.0 ? nn[d] / l : 0.0;
   }
@@ -146,6 +142,93 @@ double point_triangle_gradient(const double p[3], const double x0[3], const doub
     for (int k = 0; k < 3; ++k) g[k][d] = -r.w[k] * r.n[d];
   }
   return r.d;
+}
+
+namespace {
+// unit normal of triangle (a, b, c), zero if degenerate
+void unit_normal(const double *a, const double *b, const double *c, double n[3])
+{
+  vec3::tri_cross(a, b, c, n);
+  const double l = vec3::norm(n);
+  for (int d = 0; d < 3; ++d) n[d] = l > 0.0 ? n[d] / l : 0.0;
+}
+// interior angle of triangle (a, b, c) at a
+double corner_angle(const double *a, const double *b, const double *c)
+{
+  double u[3], v[3], w[3];
+  sub(b, a, u);
+  sub(c, a, v);
+  vec3::cross(u, v, w);
+  return std::atan2(vec3::norm(w), dot(u, v));
+}
+}    // namespace
+
+double pseudo_normal_sign(const double p[3], const Closest &c, const int closest_tri[3], int nt,
+                          const int *tri, const double *const *pos)
+{
+  double N[3] = {0.0, 0.0, 0.0};
+  const int *q = closest_tri;
+  if (c.region == FACE) {
+    unit_normal(pos[q[0]], pos[q[1]], pos[q[2]], N);
+  } else if (c.region == EDGE01 || c.region == EDGE12 || c.region == EDGE20) {
+    const int k = c.region - EDGE01, a = q[k], b = q[(k + 1) % 3];
+    for (int t = 0; t < nt; ++t) {
+      const int *r = &tri[3 * t];
+      int has = 0;
+      for (int v = 0; v < 3; ++v) has += (r[v] == a) + (r[v] == b);
+      if (has != 2) continue;
+      double n[3];
+      unit_normal(pos[r[0]], pos[r[1]], pos[r[2]], n);
+      for (int d = 0; d < 3; ++d) N[d] += n[d];
+    }
+  } else {
+    const int a = q[c.region - VERTEX0];
+    for (int t = 0; t < nt; ++t) {
+      const int *r = &tri[3 * t];
+      int v = 0;
+      while (v < 3 && r[v] != a) ++v;
+      if (v == 3) continue;
+      double n[3];
+      unit_normal(pos[r[0]], pos[r[1]], pos[r[2]], n);
+      const double w = corner_angle(pos[r[v]], pos[r[(v + 1) % 3]], pos[r[(v + 2) % 3]]);
+      for (int d = 0; d < 3; ++d) N[d] += w * n[d];
+    }
+  }
+  double pc[3];
+  sub(p, c.c, pc);
+  return dot(pc, N) < 0.0 ? -1.0 : 1.0;
+}
+
+SignedClosest signed_closest(const double p[3], int nt, const int *tri, const double *const *pos)
+{
+  SignedClosest r;
+  for (int t = 0; t < nt; ++t) {
+    const int *q = &tri[3 * t];
+    const Closest c = point_triangle(p, pos[q[0]], pos[q[1]], pos[q[2]]);
+    if (r.t < 0 || c.d < r.c.d) {
+      r.t = t;
+      r.c = c;
+    }
+  }
+  if (r.t >= 0) r.sign = pseudo_normal_sign(p, r.c, &tri[3 * r.t], nt, tri, pos);
+  return r;
+}
+
+double winding_number(const double p[3], int nt, const int *tri, const double *const *pos)
+{
+  double omega = 0.0;
+  for (int t = 0; t < nt; ++t) {
+    double a[3], b[3], c[3], bc[3];
+    sub(pos[tri[3 * t]], p, a);
+    sub(pos[tri[3 * t + 1]], p, b);
+    sub(pos[tri[3 * t + 2]], p, c);
+    const double la = vec3::norm(a), lb = vec3::norm(b), lc = vec3::norm(c);
+    vec3::cross(b, c, bc);
+    const double num = dot(a, bc);
+    const double den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+    omega += 2.0 * std::atan2(num, den);
+  }
+  return omega / (4.0 * std::acos(-1.0));
 }
 
 double morse_energy(const Morse &m, double r)

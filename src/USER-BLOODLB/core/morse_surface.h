@@ -15,6 +15,8 @@
 //    f(y*) = (y* - r)/lambda is the force of a backward-Euler step: an explicit overdamped step
 //    with it moves the particle from r exactly to y*, the implicit solution, whatever the
 //    stiffness. lambda = 0 gives U itself.
+//  - pseudo_normal_sign, signed_closest, winding_number: inside or outside a closed cell (the
+//    Morse force pushes along the signed distance's gradient, outwards from either side).
 #pragma once
 
 namespace bloodlb {
@@ -41,6 +43,35 @@ Closest point_triangle(const double p[3], const double x0[3], const double x1[3]
 double point_triangle_gradient(const double p[3], const double x0[3], const double x1[3],
                                const double x2[3], double gp[3], double g0[3], double g1[3],
                                double g2[3]);
+
+// ---------------------------------------------------------------------------------------------
+// Inside or outside a closed cell. A set of triangles is given as vertex ids, 3 per triangle
+// (tri), into an array of vertex positions (pos[v] -> double[3]), every triangle
+// counter-clockwise seen from outside.
+//
+// Sign of the distance (Baerentzen & Aanaes 2005): p is outside iff (p - c) . N >= 0, with c the
+// closest point and N the angle-weighted pseudo-normal of the feature c lies on: the face's
+// normal, the sum of the two unit normals at an edge, the sum of the unit normals weighted by
+// their angles at a vertex. Exact for a closed surface when every triangle sharing that
+// feature is in the set (a neighbourhood of c is enough); -1 inside, +1 outside or on it.
+double pseudo_normal_sign(const double p[3], const Closest &c, const int closest_tri[3], int nt,
+                          const int *tri, const double *const *pos);
+
+struct SignedClosest {
+  int t = -1;          // the closest triangle (index into the set; -1 for an empty set)
+  Closest c;           // its closest point and unsigned distance c.d; c.n = (p - c) / d
+  double sign = 1.0;   // -1 inside, +1 outside
+  // signed distance (< 0 inside); its gradient with respect to p is sign * c.n
+  double s() const { return sign * c.d; }
+};
+// The closest of the triangles (the first in the set on ties) with its sign.
+SignedClosest signed_closest(const double p[3], int nt, const int *tri, const double *const *pos);
+
+// Generalized winding number of the triangles around p: the sum of their signed solid angles
+// (van Oosterom & Strackee 1983) over 4 pi. For a closed outward-oriented surface 1 inside and
+// 0 outside (to round-off), whatever its shape; for an open one a smooth indicator. A point on
+// the surface gives a value in between (1/2 on a face).
+double winding_number(const double p[3], int nt, const int *tri, const double *const *pos);
 
 struct Morse {
   double De = 1.0;      // well depth

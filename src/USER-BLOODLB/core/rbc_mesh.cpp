@@ -1,6 +1,7 @@
 #include "rbc_mesh.h"
 
 #include "membrane.h"
+#include "vec3.h"
 
 #include <algorithm>
 #include <array>
@@ -17,25 +18,9 @@ namespace mesh {
 namespace {
 constexpr double PI = 3.14159265358979323846;
 
-// w = (b - a) x (c - a): twice the area vector of triangle (a, b, c)
-void tri_cross(const double *a, const double *b, const double *c, double w[3])
-{
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  w[0] = u[1] * v[2] - u[2] * v[1];
-  w[1] = u[2] * v[0] - u[0] * v[2];
-  w[2] = u[0] * v[1] - u[1] * v[0];
-}
-
-double dot(const double *u, const double *v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
-
-void normalise(double v[3])
-{
-  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  v[0] /= n;
-  v[1] /= n;
-  v[2] /= n;
-}
+using vec3::dot;
+using vec3::normalise;
+using vec3::tri_cross;
 }    // namespace
 
 // ---------------------------------------------------------------------------------------------
