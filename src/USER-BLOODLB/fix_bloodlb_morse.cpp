@@ -50,9 +50,9 @@ using namespace FixConst;
 namespace ms = bloodlb::morse;
 
 FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), mgroupbit_(0), implicit_(true), lmax_user_(0.0), lmax_(0.0), npfix_(nullptr),
+    Fix(lmp, narg, arg), mgroupbit_(0), implicit_(true), move_inside_(false), lmax_user_(0.0), lmax_(0.0), npfix_(nullptr),
     list_(nullptr), fm_(nullptr), nmax_(0), energy_(0.0), reduced_energy_(0.0), energy_reduced_(false), stats_reduced_(false),
-    kappa_(0.0), close_warned_(false)
+    kappa_(0.0), close_warned_(false), inside_warned_(false)
 {
   morse_.De = morse_.beta = morse_.r0 = -1.0;
   for (int iarg = 3; iarg < narg; iarg += 2) {
@@ -75,13 +75,17 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
       lmax_user_ = number(error, what, val, POSITIVE);
     } else if (key == "np") {
       np_id_ = val;
+    } else if (key == "inside") {
+      if (strcmp(val, "error") == 0) move_inside_ = false;
+      else if (strcmp(val, "move") == 0) move_inside_ = true;
+      else error->all(FLERR, "Fix bloodlb/morse: 'inside' expects error or move, got '{}'", val);
     } else if (key == "implicit") {
       if (strcmp(val, "yes") == 0) implicit_ = true;
       else if (strcmp(val, "no") == 0) implicit_ = false;
       else error->all(FLERR, "Fix bloodlb/morse: 'implicit' expects yes or no, got '{}'", val);
     } else
       error->all(FLERR, "Fix bloodlb/morse: unknown keyword '{}' (expected membrane, De, beta, r0, "
-                        "implicit, np or lmax)", key);
+                        "implicit, np, lmax or inside)", key);
   }
   if (mgroup_id_.empty()) error->all(FLERR, "Fix bloodlb/morse: missing 'membrane <group-ID>'");
   if (morse_.De < 0.0) error->all(FLERR, "Fix bloodlb/morse: missing 'De <energy>'");
@@ -93,14 +97,14 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;    // the energy
   extscalar = 1;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   extvector = 0;
   global_freq = 1;
   energy_global_flag = 1;
   virial_global_flag = 1;
   thermo_virial = 1;
   comm_reverse = 3;
-  for (int k = 0; k < 5; ++k) stats_[k] = reduced_[k] = 0.0;
+  for (int k = 0; k < 6; ++k) stats_[k] = reduced_[k] = 0.0;
   dmin_run_ = morse_.r0;
 }
 
@@ -154,6 +158,7 @@ void FixBloodlbMorse::init()
                       "defined): define it, or use 'implicit no'");
 
   build_triangles();
+  check_inside();
 
   // the neighbour list: all membrane atoms that can be a vertex of a triangle within r0
   const double skin = neighbor->skin;
@@ -259,6 +264,144 @@ void FixBloodlbMorse::build_triangles()
   }
 }
 
+// No NP may start inside a cell: the Morse force only acts within r0 of the membrane, so an NP
+// deeper inside would stay there unseen. Each rank gathers every cell's unwrapped vertices (once
+// per run), and tests its own NPs, at the image of each closest to the cell's centre, with the
+// winding number of the closed cell. 'inside move' puts each NP found inside at r0 outside the
+// closest point of that cell's surface; otherwise (and if an NP is still inside) an ERROR lists
+// how many and the first few.
+void FixBloodlbMorse::check_inside()
+{
+  const tagint maxtag = (tagint) inc_off_.size() - 2;
+  if (maxtag <= 0) return;
+  if (maxtag > INT_MAX / 3)
+    error->all(FLERR, "Fix bloodlb/morse: membrane atom IDs up to {} are too large for the inside check", maxtag);
+  const int nlocal = atom->nlocal;
+  double **x = atom->x;
+  const tagint *tag = atom->tag;
+  std::vector<double> xu(3 * (maxtag + 1), 0.0), xuall(xu.size(), 0.0);
+  std::vector<tagint> mol(maxtag + 1, 0), molall(mol.size(), 0);
+  for (int i = 0; i < nlocal; ++i)
+    if ((atom->mask[i] & mgroupbit_) && tag[i] <= maxtag) {
+      domain->unmap(x[i], atom->image[i], &xu[3 * tag[i]]);
+      mol[tag[i]] = atom->molecule[i];
+    }
+  MPI_Allreduce(xu.data(), xuall.data(), (int) xu.size(), MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(mol.data(), molall.data(), (int) mol.size(), MPI_LMP_TAGINT, MPI_SUM, world);
+  std::vector<const double *> pos(maxtag + 1);
+  for (tagint t = 0; t <= maxtag; ++t) pos[t] = &xuall[3 * t];
+
+  // the cells: their triangles (atom IDs as vertex ids), bounding boxes and centres
+  struct Cell {
+    tagint id;
+    std::vector<int> tri;
+    double lo[3], hi[3], centre[3];
+  };
+  std::vector<Cell> cells;
+  for (std::size_t k = 0; k < tri_.size(); k += 3) {
+    const tagint id = molall[tri_[k]];
+    if (cells.empty() || cells.back().id != id) {
+      auto it = std::find_if(cells.begin(), cells.end(), [id](const Cell &c) { return c.id == id; });
+      if (it == cells.end()) cells.push_back({id, {}, {1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}, {0, 0, 0}});
+      else std::rotate(it, it + 1, cells.end());    // keep the current cell last
+    }
+    Cell &c = cells.back();
+    for (int v = 0; v < 3; ++v) {
+      c.tri.push_back((int) tri_[k + v]);
+      for (int d = 0; d < 3; ++d) {
+        c.lo[d] = std::min(c.lo[d], pos[tri_[k + v]][d]);
+        c.hi[d] = std::max(c.hi[d], pos[tri_[k + v]][d]);
+      }
+    }
+  }
+  std::sort(cells.begin(), cells.end(), [](const Cell &a, const Cell &b) { return a.id < b.id; });
+  for (Cell &c : cells)
+    for (int d = 0; d < 3; ++d) c.centre[d] = 0.5 * (c.lo[d] + c.hi[d]);
+
+  // the image of NP i closest to cell c's centre, if inside its bounding box and the cell
+  auto inside = [&](int i, const Cell &c, double p[3]) {
+    double dx[3];
+    domain->unmap(x[i], atom->image[i], p);
+    for (int d = 0; d < 3; ++d) dx[d] = p[d] - c.centre[d];
+    domain->minimum_image(dx);
+    for (int d = 0; d < 3; ++d) {
+      p[d] = c.centre[d] + dx[d];
+      if (p[d] < c.lo[d] || p[d] > c.hi[d]) return false;
+    }
+    return ms::winding_number(p, (int) c.tri.size() / 3, c.tri.data(), pos.data()) > 0.5;
+  };
+  // this rank's NPs inside, as (atom ID, cell ID, x, y, z) in ascending atom ID
+  auto find = [&](std::vector<std::array<double, 5>> &found, std::vector<std::pair<int, int>> &which) {
+    found.clear();
+    which.clear();
+    for (int i = 0; i < nlocal; ++i) {
+      if (!(atom->mask[i] & groupbit)) continue;
+      for (int k = 0; k < (int) cells.size(); ++k) {
+        double p[3];
+        if (!inside(i, cells[k], p)) continue;
+        found.push_back({(double) tag[i], (double) cells[k].id, x[i][0], x[i][1], x[i][2]});
+        which.emplace_back(i, k);
+        break;
+      }
+    }
+  };
+  std::vector<std::array<double, 5>> found;
+  std::vector<std::pair<int, int>> which;
+  find(found, which);
+
+  int nmoved = 0;
+  if (move_inside_) {
+    for (const auto &w : which) {
+      const int i = w.first;
+      const Cell &c = cells[w.second];
+      double p[3];
+      inside(i, c, p);
+      ms::SignedClosest sc = ms::signed_closest(p, (int) c.tri.size() / 3, c.tri.data(), pos.data());
+      // outwards: from p through the closest point (n = (p - c)/d points into the cell), to r0
+      // beyond it; above a concave part (the dimple) another point of the surface is then
+      // closer, so step again from that one until the distance is r0
+      double q[3];
+      const double sgn = sc.c.d > 0.0 ? -1.0 : 1.0;
+      for (int d = 0; d < 3; ++d) q[d] = sc.c.c[d] + sgn * morse_.r0 * sc.c.n[d];
+      for (int it = 0; it < 50; ++it) {
+        sc = ms::signed_closest(q, (int) c.tri.size() / 3, c.tri.data(), pos.data());
+        if (!(sc.s() > 0.0) || std::fabs(sc.c.d - morse_.r0) <= 1e-12 * morse_.r0) break;
+        for (int d = 0; d < 3; ++d) q[d] = sc.c.c[d] + morse_.r0 * sc.c.n[d];
+      }
+      for (int d = 0; d < 3; ++d) x[i][d] += q[d] - p[d];
+      nmoved++;
+    }
+    int nall = 0;
+    MPI_Allreduce(&nmoved, &nall, 1, MPI_INT, MPI_SUM, world);
+    if (nall > 0 && comm->me == 0)
+      utils::logmesg(lmp, "Fix bloodlb/morse: moved {} NP atoms from inside cells to r0 = {:.6g} outside the "
+                          "closest point of the membrane ('inside move')\n", nall, morse_.r0);
+    find(found, which);    // whatever is still inside is an error
+  }
+
+  // how many, and the first few by atom ID, on every rank
+  const int nshow = 5;
+  int n = (int) found.size(), ntotal = 0;
+  MPI_Allreduce(&n, &ntotal, 1, MPI_INT, MPI_SUM, world);
+  if (ntotal == 0) return;
+  std::vector<double> mine(5 * nshow, -1.0), all(5 * nshow * comm->nprocs);
+  for (int k = 0; k < std::min(n, nshow); ++k)
+    for (int q = 0; q < 5; ++q) mine[5 * k + q] = found[k][q];
+  MPI_Allgather(mine.data(), 5 * nshow, MPI_DOUBLE, all.data(), 5 * nshow, MPI_DOUBLE, world);
+  std::vector<std::array<double, 5>> first;
+  for (std::size_t k = 0; k < all.size(); k += 5)
+    if (all[k] >= 0.0) first.push_back({all[k], all[k + 1], all[k + 2], all[k + 3], all[k + 4]});
+  std::sort(first.begin(), first.end());
+  std::string list;
+  for (int k = 0; k < std::min((int) first.size(), nshow); ++k)
+    list += fmt::format("{}atom {} in cell {} at ({:.4g}, {:.4g}, {:.4g})", k ? ", " : "", (tagint) first[k][0],
+                        (tagint) first[k][1], first[k][2], first[k][3], first[k][4]);
+  if (ntotal > nshow) list += ", ...";
+  error->all(FLERR, "Fix bloodlb/morse: {} NP atom{} of group '{}' {} inside a cell{}: {}. Place them outside the "
+                    "cells, or use 'inside move'", ntotal, ntotal > 1 ? "s" : "", group->names[igroup],
+             ntotal > 1 ? "are" : "is", move_inside_ ? " after 'inside move'" : "", list);
+}
+
 void FixBloodlbMorse::setup(int vflag)
 {
   // the stiffness of the potential against the step: kappa = dt * mobility * U''(r0)
@@ -353,7 +496,7 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   const double rc = morse_.r0 + lmax_, rcsq = rc * rc;
   const double dt = update->dt;
   energy_ = 0.0;
-  double ncontact = 0.0, dmin = morse_.r0, fmax = 0.0;
+  double ncontact = 0.0, ninside = 0.0, dmin = morse_.r0, fmax = 0.0;
   energy_reduced_ = stats_reduced_ = false;
 
   struct Contact {
@@ -362,7 +505,7 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
     ms::Closest c;
     int v[3];
   };
-  std::vector<int> cand;
+  std::vector<int> cand, ctri;
   std::vector<Contact> best;
   const int inum = list_->inum;
   const int *ilist = list_->ilist, *numneigh = list_->numneigh;
@@ -409,6 +552,9 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
     stamp_++;
     if (cand.empty()) continue;
     std::sort(cand.begin(), cand.end());    // a fixed order whatever the processor grid
+    ctri.clear();
+    for (int t : cand)
+      for (int v = 0; v < 3; ++v) ctri.push_back(vloc_[tri_[3 * t + v]]);
 
     // the closest triangle of each cell (ascending triangle index breaks ties: deterministic)
     best.clear();
@@ -425,16 +571,21 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
 
     const double lambda = (implicit_ && !minimize) ? dt * npfix_->mobility(i) : 0.0;
     for (const Contact &b : best) {
-      const ms::Envelope e = ms::morse_envelope(morse_, b.c.d, lambda);
+      // signed distance: an NP inside the cell (sign -1) is pushed outwards, along -n, the
+      // harder the deeper; all triangles sharing the closest feature are candidates (lmax)
+      const double sign = ms::pseudo_normal_sign(x[i], b.c, b.v, (int) cand.size(), ctri.data(), x);
+      const double sd = sign * b.c.d;
+      const ms::Envelope e = ms::morse_envelope(morse_, sd, lambda);
       energy_ += e.energy;
       const double *n = b.c.n;
+      const double fs = sign * e.force;
       for (int d = 0; d < 3; ++d) {
-        fm_[i][d] += e.force * n[d];
-        for (int k = 0; k < 3; ++k) fm_[b.v[k]][d] -= b.c.w[k] * e.force * n[d];
+        fm_[i][d] += fs * n[d];
+        for (int k = 0; k < 3; ++k) fm_[b.v[k]][d] -= b.c.w[k] * fs * n[d];
       }
       if (vflag_global) {
         // sum over the four points of x (x) F: the pair acts along p - c = d n
-        const double s = e.force * b.c.d;
+        const double s = e.force * sd;
         virial[0] += s * n[0] * n[0];
         virial[1] += s * n[1] * n[1];
         virial[2] += s * n[2] * n[2];
@@ -443,11 +594,20 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
         virial[5] += s * n[1] * n[2];
       }
       ncontact += 1.0;
-      dmin = std::min(dmin, b.c.d);
+      dmin = std::min(dmin, sd);
       fmax = std::max(fmax, e.force);
+      if (sign < 0.0) {
+        ninside += 1.0;
+        if (!inside_warned_) {
+          inside_warned_ = true;
+          error->warning(FLERR, "Fix bloodlb/morse: NP atom {} is inside cell {} ({:.4g} below its membrane) at "
+                                "step {}: pushed outwards (warned once per rank)", tag[i], b.cell, b.c.d,
+                         update->ntimestep);
+        }
+      }
       // the implicit force keeps an NP in the outer part of the range unless something else
       // moves it towards the membrane by a large part of r0 in one step
-      if (implicit_ && !close_warned_ && b.c.d < 0.5 * morse_.r0) {
+      if (implicit_ && !close_warned_ && sign > 0.0 && b.c.d < 0.5 * morse_.r0) {
         close_warned_ = true;
         error->warning(FLERR, "Fix bloodlb/morse: NP atom {} is {:.4g} from the membrane of cell {} at step {}, "
                               "less than r0/2: the other forces, the flow, the noise or the membrane move it by a "
@@ -462,6 +622,7 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   stats_[3] = kappa_;
   dmin_run_ = std::min(dmin_run_, dmin);
   stats_[4] = dmin_run_;
+  stats_[5] = ninside;
 
   comm->reverse_comm_fix(this);
   double **f = atom->f;
@@ -478,9 +639,10 @@ double FixBloodlbMorse::compute_scalar()
   return reduced_energy_;
 }
 
-// 1: NP-cell contacts (distance < r0); 2: smallest such distance (r0 if none); 3: largest
-// contact force; 4: the stiffness ratio dt * mobility * U''(r0) (> 2: explicit would be unstable);
-// 5: smallest contact distance since the run started
+// 1: NP-cell contacts (signed distance < r0); 2: smallest such signed distance (r0 if none,
+// < 0 for an NP inside a cell); 3: largest contact force; 4: the stiffness ratio
+// dt * mobility * U''(r0) (> 2: explicit would be unstable); 5: smallest signed contact distance
+// since the run started; 6: contacts of NPs inside a cell (pushed outwards)
 double FixBloodlbMorse::compute_vector(int n)
 {
   if (!stats_reduced_) {
@@ -489,6 +651,7 @@ double FixBloodlbMorse::compute_vector(int n)
     MPI_Allreduce(&stats_[2], &reduced_[2], 1, MPI_DOUBLE, MPI_MAX, world);
     reduced_[3] = kappa_;
     MPI_Allreduce(&stats_[4], &reduced_[4], 1, MPI_DOUBLE, MPI_MIN, world);
+    MPI_Allreduce(&stats_[5], &reduced_[5], 1, MPI_DOUBLE, MPI_SUM, world);
     stats_reduced_ = true;
   }
   return reduced_[n];

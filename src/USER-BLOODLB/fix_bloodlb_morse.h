@@ -43,6 +43,7 @@ class FixBloodlbMorse : public Fix {
   int mgroupbit_;
   bloodlb::morse::Morse morse_;
   bool implicit_;
+  bool move_inside_;    // 'inside move': NPs found inside a cell at init are moved out
   double lmax_user_, lmax_;    // largest triangle edge the neighbour search allows
   class FixBloodlbNP *npfix_;
   class NeighList *list_;
@@ -60,14 +61,15 @@ class FixBloodlbMorse : public Fix {
   int nmax_;
 
   // this rank's share of the outputs, reduced on demand
-  double energy_, reduced_energy_, stats_[5], reduced_[5];
+  double energy_, reduced_energy_, stats_[6], reduced_[6];
   double dmin_run_;    // this rank's smallest contact distance since setup
   bool energy_reduced_, stats_reduced_;
   double kappa_;    // dt * largest NP mobility * U''(r0), global
-  bool close_warned_;
+  bool close_warned_, inside_warned_;
 
   void build_triangles();
   void check_edges();
+  void check_inside();
   void compute(int vflag, bool minimize);
 };
 

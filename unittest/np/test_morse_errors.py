@@ -56,6 +56,7 @@ cases = [
     ("lmax_text", base() + M + OK + " lmax long\n", "'lmax' expects a number, got 'long'"),
     ("implicit_word", base() + M + OK + " implicit maybe\n", "'implicit' expects yes or no, got 'maybe'"),
     ("unknown_keyword", base() + M + OK + " colour red\n", "unknown keyword 'colour'"),
+    ("inside_word", base() + M + OK + " inside maybe\n", "'inside' expects error or move, got 'maybe'"),
     ("np_missing", base() + M + OK + " np nope\nrun 0\n", "np fix 'nope' does not exist"),
     ("np_wrong_style", base() + "fix nv mem nve\n" + M + OK + " np nv\nrun 0\n", "fix 'nv' is a nve, not a bloodlb/np"),
     ("implicit_without_np", base(np_fix=False) + M + OK + "\nrun 0\n",
