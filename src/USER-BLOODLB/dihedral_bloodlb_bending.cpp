@@ -19,7 +19,10 @@
 #include "membrane.h"
 
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 namespace mb = bloodlb::membrane;
@@ -54,7 +57,7 @@ void DihedralBloodlbBending::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   dihedral_coeff N kc K [theta0 DEGREES]
+   dihedral_coeff N kc K [theta0 DEGREES | theta0 sphere]
 ------------------------------------------------------------------------- */
 
 void DihedralBloodlbBending::coeff(int narg, char **arg)
@@ -74,23 +77,22 @@ void DihedralBloodlbBending::coeff(int narg, char **arg)
     const std::string what = "Dihedral bloodlb/bending: '" + key + "'";
     using namespace bloodlb_args;
     if (key == "kc") k = number(error, what, arg[iarg + 1], NONNEGATIVE);
-    else if (key == "theta0") {
+    else if (key == "theta0" && strcmp(arg[iarg + 1], "sphere") == 0) {
+      thset = SPHERE;
+    } else if (key == "theta0") {
       th = number(error, what, arg[iarg + 1], ANY);
       if (th <= -180.0 || th > 180.0)
         error->all(FLERR, "Dihedral bloodlb/bending: 'theta0' must be in (-180, 180] degrees, "
                           "got '{}'", arg[iarg + 1]);
       th *= MathConst::MY_PI / 180.0;
-      thset = 1;
+      thset = GIVEN;
     } else
       error->all(FLERR, "Dihedral bloodlb/bending: unknown keyword '{}' (expected kc or theta0)",
                  key);
   }
   if (k < 0.0) error->all(FLERR, "Dihedral bloodlb/bending: missing 'kc' (bending modulus)");
 
-  // the mapping k_c -> k_b lives in the core, with the other moduli
-  mb::MembraneInput in;
-  in.k_c = k;
-  const double k_b = mb::map_parameters(in).k_b;
+  const double k_b = mb::bending_kb(k);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -104,10 +106,63 @@ void DihedralBloodlbBending::coeff(int narg, char **arg)
   if (count == 0) error->all(FLERR, "Incorrect args for dihedral coefficients");
 }
 
+// vertex count of the cells with dihedrals of this type: a closed triangulated surface has
+// E = 3 (Nv - 2) edges, one dihedral each. Every cell of the type must have the same count.
+int DihedralBloodlbBending::cell_vertices(int type)
+{
+  if (!atom->molecule_flag)
+    error->all(FLERR, "Dihedral bloodlb/bending: 'theta0 sphere' (dihedral type {}) needs molecule IDs, one per "
+                      "cell, to count each cell's edges", type);
+  std::map<tagint, int> mine;    // molecule ID -> dihedrals of the type, each counted by its atom 2
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < atom->num_dihedral[i]; m++)
+      if (atom->dihedral_type[i][m] == type && atom->dihedral_atom2[i][m] == atom->tag[i])
+        mine[atom->molecule[i]]++;
+  std::vector<tagint> flat;
+  for (const auto &c : mine) {
+    flat.push_back(c.first);
+    flat.push_back(c.second);
+  }
+  int n = (int) flat.size(), total = 0;
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 0; p < comm->nprocs; p++) {
+    displs[p] = total;
+    total += counts[p];
+  }
+  std::vector<tagint> all(total);
+  MPI_Allgatherv(flat.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(), MPI_LMP_TAGINT, world);
+  std::map<tagint, bigint> edges;
+  for (int k = 0; k < total; k += 2) edges[all[k]] += all[k + 1];
+  if (edges.empty())
+    error->all(FLERR, "Dihedral bloodlb/bending: 'theta0 sphere' for dihedral type {}, which has no dihedrals", type);
+  const bigint e = edges.begin()->second;
+  for (const auto &c : edges)
+    if (c.second != e)
+      error->all(FLERR, "Dihedral bloodlb/bending: 'theta0 sphere' needs one vertex count per dihedral type, but "
+                        "cell (molecule) {} has {} edges of type {} and cell {} has {}: give each mesh its own type",
+                 edges.begin()->first, e, type, c.first, c.second);
+  if (e % 3 != 0 || e < 12)
+    error->all(FLERR, "Dihedral bloodlb/bending: 'theta0 sphere': cell {} has {} edges of dihedral type {}, not "
+                      "those of a closed triangulated surface (3 (Nv - 2), one dihedral per edge)",
+               edges.begin()->first, e, type);
+  return (int) (e / 3 + 2);
+}
+
 void DihedralBloodlbBending::init_style()
 {
   for (int t = 1; t <= atom->ndihedraltypes; t++)
-    if (setflag[t] && !theta0set[t] && !atom->x0_flag)
+    if (setflag[t] && theta0set[t] == SPHERE) {
+      const int nv = cell_vertices(t);
+      const double th = mb::sphere_theta0(nv);
+      const bool changed = th != theta0fix[t];    // report it once, not at every run
+      theta0fix[t] = th;
+      if (changed && comm->me == 0)
+        utils::logmesg(lmp, "Dihedral bloodlb/bending: type {}: theta0 sphere = {:.6g} degrees for {} vertices per "
+                            "cell\n", t, theta0fix[t] * 180.0 / MathConst::MY_PI, nv);
+    }
+  for (int t = 1; t <= atom->ndihedraltypes; t++)
+    if (setflag[t] && theta0set[t] == REFERENCE && !atom->x0_flag)
       error->all(FLERR, "Dihedral bloodlb/bending: dihedral type {} takes its rest angles from "
                         "reference positions x0, which this atom style lacks: use atom_style "
                         "bloodlb/membrane or give 'theta0'", t);
@@ -129,8 +184,8 @@ void DihedralBloodlbBending::compute(int eflag, int vflag)
     const int i1 = dihedrallist[n][0], i2 = dihedrallist[n][1];
     const int i3 = dihedrallist[n][2], i4 = dihedrallist[n][3];
     const int type = dihedrallist[n][4];
-    const double th0 =
-        theta0set[type] ? theta0fix[type] : mb::dihedral_theta(x0[i1], x0[i2], x0[i3], x0[i4]);
+    const double th0 = theta0set[type] != REFERENCE ? theta0fix[type]
+                                                    : mb::dihedral_theta(x0[i1], x0[i2], x0[i3], x0[i4]);
     double f1[3], f2[3], f3[3], f4[3];
     const double edihedral =
         mb::bending(kb[type], th0, x[i1], x[i2], x[i3], x[i4], f1, f2, f3, f4);
@@ -174,9 +229,7 @@ void DihedralBloodlbBending::read_restart(FILE *fp)
   MPI_Bcast(&theta0fix[1], n, MPI_DOUBLE, 0, world);
   MPI_Bcast(&theta0set[1], n, MPI_INT, 0, world);
   for (int i = 1; i <= n; i++) {
-    mb::MembraneInput in;
-    in.k_c = kc[i];
-    kb[i] = mb::map_parameters(in).k_b;
+    kb[i] = mb::bending_kb(kc[i]);
     setflag[i] = 1;
   }
 }
@@ -185,7 +238,8 @@ void DihedralBloodlbBending::write_data(FILE *fp)
 {
   for (int i = 1; i <= atom->ndihedraltypes; i++) {
     fprintf(fp, "%d kc %.17g", i, kc[i]);
-    if (theta0set[i]) fprintf(fp, " theta0 %.17g", theta0fix[i] * 180.0 / MathConst::MY_PI);
+    if (theta0set[i] == GIVEN) fprintf(fp, " theta0 %.17g", theta0fix[i] * 180.0 / MathConst::MY_PI);
+    if (theta0set[i] == SPHERE) fprintf(fp, " theta0 sphere");
     fprintf(fp, "\n");
   }
 }

@@ -30,9 +30,12 @@ class DihedralBloodlbBending : public Dihedral {
 
  protected:
   double *kc, *kb, *theta0fix;    // theta0fix in radians
-  int *theta0set;                 // 0: rest angle from the reference positions x0
+  int *theta0set;    // REFERENCE: each edge's rest angle from x0; GIVEN: theta0fix;
+                     // SPHERE: Fedosov's uniform angle for the cells' vertex count (init_style)
+  enum { REFERENCE = 0, GIVEN = 1, SPHERE = 2 };
 
   void allocate();
+  int cell_vertices(int type);
 };
 
 }    // namespace LAMMPS_NS

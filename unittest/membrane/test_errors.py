@@ -61,6 +61,13 @@ for name, drop, expect in [
                           f"{d}_coeff *" if l.startswith(f"{d}_coeff 1") else l for l in s.splitlines()) + "\n"
     ck.error(a.lmp, a.workdir, s + "run 0\n", name, expect)
 
+# 'theta0 sphere' needs one vertex count per dihedral type: a 162- and a 252-vertex cell share type 1
+mol5, _ = make_mesh(a, n=5)
+s = BASE.replace("mass 1", f"molecule rbc5 {mol5}\ncreate_atoms 0 single 5 5 5 mol rbc5 77 remap yes units box\nmass 1")
+ck.error(a.lmp, a.workdir, s + "dihedral_coeff 1 kc 2.4e-4 theta0 sphere\nrun 0\n", "dihedral_sphere_two_meshes",
+         "'theta0 sphere' needs one vertex count per dihedral type, but cell (molecule) 1 has 480 edges of type 1 and "
+         "cell 2 has 750")
+
 # inward-facing triangles (the Angles reversed) give a negative rest volume
 txt = open(os.path.join(a.workdir, mol)).read()
 head, rest_ = txt.split("\nAngles\n")

@@ -259,6 +259,8 @@ double sphere_theta0(int nv)
   return std::acos((s - 5.0 * pi) / (s - 3.0 * pi));
 }
 
+double bending_kb(double k_c) { return 2.0 * k_c / std::sqrt(3.0); }
+
 WlcPow MembraneParams::bond() const { return bond_for(l0); }
 
 WlcPow MembraneParams::bond_for(double l0_i) const
@@ -286,7 +288,7 @@ MembraneParams map_parameters(const MembraneInput &in)
   r.p = std::sqrt(3.0) * in.kBT * (wlc_shear_shape(in.x0) + (in.m + 1.0) * wlc_shape(in.x0)) /
       (4.0 * in.l0 * in.mu0);
   r.k_p = zero_force_kp(in.kBT, r.p, in.l0, in.x0, in.m);
-  r.k_b = 2.0 * in.k_c / std::sqrt(3.0);
+  r.k_b = bending_kb(in.k_c);
   r.k_a = in.k_a;
   r.k_d = in.k_d;
   r.k_v = in.k_v;

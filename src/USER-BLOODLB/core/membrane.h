@@ -117,7 +117,7 @@ struct MembraneParams {
   double l_max = 0.0;        // l0 / x0
   double p = 0.0;            // persistence length giving mu0
   double k_p = 0.0;          // POW strength: zero bond force at l0
-  double k_b = 0.0;          // 2 k_c / sqrt(3)
+  double k_b = 0.0;          // bending_kb(k_c)
   double k_a = 0.0, k_d = 0.0, k_v = 0.0;
   double mu0 = 0.0;          // linear shear modulus
   double K = 0.0;            // area compression modulus 2 mu0 + k_a + k_d
@@ -131,6 +131,10 @@ struct MembraneParams {
 };
 
 MembraneParams map_parameters(const MembraneInput &in);
+// k_b = 2 k_c / sqrt(3): the bending constant whose discrete energy has the Helfrich energy of
+// a gently curved flat triangular sheet (Fedosov 2010). Alone, so that the bending style needs
+// none of the bond inputs.
+double bending_kb(double k_c);
 
 // k_p giving zero WLC + POW force at l0 = x0 l_max.
 double zero_force_kp(double kBT, double p, double l0, double x0, double m);
