@@ -2,9 +2,11 @@
 """Optical-tweezers stretching of a healthy RBC (Mills et al. 2004) with the membrane styles.
 
 Builds the cell with the mesh tool, runs in.rbc_stretch (quasi-static: FIRE minimization at each
-force of the experiment), writes the LAMMPS log into this directory, prints the axial and
-transverse diameters against the experimental mean and range, and draws them into
-doc/img/rbc_stretch.png.
+force of the experiment), prints the axial and transverse diameters against the experimental
+mean and range, and draws them into doc/img/rbc_stretch.png. The logs of the default cell and of
+the icosphere are written into this directory (the two kept with the example); those of every
+other run (--check, --resolutions, other --nv) into --scratch (default build/rbc_stretch), and
+--plot-only reads both.
 
   run.py                 the paper's resolution: 613 vertices spread over the cell (rbc_mesh
                          --mesh spread), an ensemble of --seeds 8 such meshes; the validation is
@@ -46,6 +48,11 @@ def read_experiment(path):
     return {h: data[:, k] for k, h in enumerate(head)}
 
 
+# the logs kept with the example (as LAMMPS's examples keep one or two): the default cell's run
+# and the icosphere's; every other run writes its log into the scratch directory (--scratch)
+KEPT_LOGS = ("rbc_stretch", "rbc_stretch_icosphere")
+
+
 def log_name(tag, np_):
     # LAMMPS's convention for example logs: log.<ddMonyy>.<name>.<compiler>.<ranks>
     return f"log.{datetime.date.today().strftime('%d%b%y')}.{tag}.g++.{np_}"
@@ -72,7 +79,12 @@ def suffix(kind, nv=613):
 
 def run(a, mol, tag, forces=None, extra=(), np_=1, inp="in.rbc_stretch", log=True):
     """Run in.rbc_stretch on `mol` in this directory; returns (rows, wall seconds, log path)."""
-    log = os.path.join(here, log_name(tag, np_)) if log else "none"
+    if log:
+        where = here if tag in KEPT_LOGS and np_ == 1 else a.scratch
+        os.makedirs(where, exist_ok=True)
+        log = os.path.join(where, log_name(tag, np_))
+    else:
+        log = "none"
     cmd = [a.lmp, "-in", inp, "-log", log, "-var", "mol", mol]
     if forces is not None:
         cmd += ["-var", "F"] + [str(f) for f in forces]
@@ -191,7 +203,8 @@ def stored_curves(a, counts):
             continue
         main = mesh_nv(a.mesh, n) == mesh_nv(a.mesh, a.nv)
         tag = f"rbc_stretch{x}" if main else f"rbc_stretch_nv{n}{suffix(a.mesh)}"
-        logs = sorted(glob.glob(os.path.join(here, f"log.*.{tag}.g++.1")), key=os.path.getmtime)
+        logs = sorted(glob.glob(os.path.join(here, f"log.*.{tag}.g++.1")) +
+                      glob.glob(os.path.join(a.scratch, f"log.*.{tag}.g++.1")), key=os.path.getmtime)
         if logs:
             curves.append((f"{mesh_nv(a.mesh, n)} vertices", from_log(logs[-1])))
     return curves
@@ -248,6 +261,9 @@ def main():
     ap.add_argument("--plot-only", action="store_true",
                     help="redraw the figure from the logs in this directory, run nothing")
     ap.add_argument("--png", default=PNG)
+    ap.add_argument("--scratch", default=os.path.join(root, "build", "rbc_stretch"),
+                    help="directory for the logs of all runs but the default cell's and the icosphere's\n"
+                         "(default build/rbc_stretch)")
     a = ap.parse_args()
     exp = read_experiment(CSV)
     if a.plot_only:
@@ -363,7 +379,6 @@ def sensitivity(a, sim, exp):
     forces = [0, 19.3, 47.2, 192.7]
     tmp = tempfile.mkdtemp()
     pot0 = open(os.path.join(root, "potentials", "rbc_healthy.micro")).read()
-    inp0 = open(os.path.join(here, "in.rbc_stretch")).read()
 
     def pot(name, var, factor):
         lines = []
@@ -376,15 +391,13 @@ def sensitivity(a, sim, exp):
         open(path, "w").write("\n".join(lines) + "\n")
         return path
 
-    # Fedosov 2010's uniform spontaneous angle for a sphere-like mesh of Nv vertices
+    # Fedosov 2010's uniform spontaneous angle for a sphere-like mesh of Nv vertices (the
+    # dihedral style computes it: dihedral_coeff ... theta0 sphere)
     nv = mesh_nv(a.mesh, a.nv)
     th0 = np.degrees(np.arccos((np.sqrt(3) * (nv - 2) - 5 * np.pi) / (np.sqrt(3) * (nv - 2) - 3 * np.pi)))
-    inp_th = os.path.join(tmp, "in.theta0")
-    open(inp_th, "w").write(inp0.replace("dihedral_coeff 1 kc ${rbc_kc}\n",
-                                         f"dihedral_coeff 1 kc ${{rbc_kc}} theta0 {th0:.4f}\n"))
     variants = [("k_v x 10", dict(extra=[("pot", pot("kv.micro", "rbc_kv", 10.0))])),
                 ("k_c / 100", dict(extra=[("pot", pot("kc.micro", "rbc_kc", 0.01))])),
-                (f"uniform theta0 = {th0:.2f} deg (Fedosov)", dict(inp=inp_th)),
+                (f"uniform theta0 = {th0:.2f} deg (Fedosov)", dict(extra=[("theta0", "sphere")])),
                 ("3% of the vertices pulled", dict(extra=[("frac", 0.03)]))]
     print(f"\nsensitivity ({nv} vertices, {a.mesh}): diameters D_A / D_T (um) at F = {forces} pN")
     base = {f: (sim["DA"][i], sim["DT"][i]) for i, f in enumerate(sim["F_pN"])}
