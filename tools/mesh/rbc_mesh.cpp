@@ -287,6 +287,19 @@ int main(int argc, char **argv)
               r.diameter, r.thickness, T_s, r.centre[0], r.centre[1], r.centre[2]);
   std::printf("  theta0    min %+.4f  max %+.4f rad   (Fedosov sphere theta0 for this Nv: %.4f)\n",
               thmin, thmax, membrane::sphere_theta0(m.nv()));
+  // the paper's suspension: 208 cells at phi = 0.4 in a 128 x 128 x 80 lattice of 1/3 um
+  // (../shared/reference: 42.7 x 42.7 x 26.7 um^3 as printed, so V_RBC ~ 93.6 um^3); a cell of a
+  // different volume fills another phi, which a packer must correct with the count or the scale
+  {
+    const double V_paper = 93.6, n_paper = 208.0, L = 128.0 / 3.0, Lz = 80.0 / 3.0;
+    const double box = L * L * Lz, box_printed = 42.7 * 42.7 * 26.7;
+    std::printf("  paper     cell volume %.1f um^3 (208 cells at phi 0.4 in the printed 42.7 x 42.7 x 26.7 "
+                "um^3): this mesh %+.2f%%\n", V_paper, 100 * (r.volume / V_paper - 1));
+    std::printf("            208 such cells fill phi = %.4f of that box (%.4f of the lattice's exact "
+                "%.2f x %.2f x %.2f = %.0f um^3); --scale %.5f gives %.1f um^3\n",
+                n_paper * r.volume / box_printed, n_paper * r.volume / box, L, L, Lz, box,
+                scale * std::cbrt(V_paper / r.volume), V_paper);
+  }
   std::vector<int> valence(m.nv(), 0);
   for (int e : m.edge) ++valence[e];
   int nval[4] = {0, 0, 0, 0};    // < 5 or > 7, 5, 6, 7

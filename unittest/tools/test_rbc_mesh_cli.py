@@ -2,10 +2,12 @@
 """The mesh tool's command line (build/rbc_mesh): --mesh spread writes exactly --nv vertices with
 the topology of a closed triangulated sphere (E = 3V - 6, F = 2V - 4) and records its seed; the
 same seed gives the same file, another seed another mesh; bad arguments exit with status 2 and
-a message naming the argument, without writing a file.
+a message naming the argument, without writing a file; the report's phi of 208 such cells in the
+paper's box agrees with the volume in the rest file.
 Usage: test_rbc_mesh_cli.py --tool build/rbc_mesh --workdir DIR"""
 import argparse
 import os
+import re
 import subprocess
 import sys
 
@@ -34,6 +36,16 @@ ck.check("seed 3" in open(mol("s3.mol")).readline(), "the molecule file's header
 ck.check("valence" in r.stdout and "affine shear modulus" in r.stdout,
          "the report has the valences and the affine shear modulus")
 ck.check(os.path.exists(mol("s3.rest")), "the rest file is written beside it")
+# the report's volume against the paper's suspension (208 cells at phi 0.4 in 128 x 128 x 80
+# lattice units of 1/3 um, printed as 42.7 x 42.7 x 26.7 um^3): recomputed from the rest file
+V = float(open(mol("s3.rest")).read().split("total_volume")[1].split()[0])
+line = next((l for l in r.stdout.splitlines() if "such cells fill phi" in l), "")
+m = re.search(r"phi = ([0-9.]+) of that box \(([0-9.]+) of", line)
+phi_printed, phi_exact = (float(m.group(1)), float(m.group(2))) if m else (0, 0)
+ck.check(abs(phi_printed - 208 * V / (42.7 * 42.7 * 26.7)) < 1e-4 and
+         abs(phi_exact - 208 * V / (128 * 128 * 80 / 27)) < 1e-4 and
+         f"{100 * (V / 93.6 - 1):+.2f}%" in r.stdout,
+         f"the report gives the volume against the paper's 93.6 um^3 and the phi of 208 cells: {line.strip()!r}")
 tool("--mesh", "spread", "--nv", 100, "--seed", 3, "--iterations", 500, "--out", mol("s3b.mol"))
 tool("--mesh", "spread", "--nv", 100, "--seed", 4, "--iterations", 500, "--out", mol("s4.mol"))
 body = lambda p: open(mol(p)).read().split("\n", 1)[1]
