@@ -607,12 +607,13 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
       }
       // the implicit force keeps an NP in the outer part of the range unless something else
       // moves it towards the membrane by a large part of r0 in one step
-      if (implicit_ && !close_warned_ && sign > 0.0 && b.c.d < 0.5 * morse_.r0) {
+      // (an NP inside, sd < 0, has been carried through the membrane: the same cause)
+      if (implicit_ && !close_warned_ && sd < 0.5 * morse_.r0) {
         close_warned_ = true;
-        error->warning(FLERR, "Fix bloodlb/morse: NP atom {} is {:.4g} from the membrane of cell {} at step {}, "
+        error->warning(FLERR, "Fix bloodlb/morse: NP atom {} is {:.4g} (signed) from the membrane of cell {} at step {}, "
                               "less than r0/2: the other forces, the flow, the noise or the membrane move it by a "
                               "large part of r0 = {:.4g} per step; the time step is too large for this contact "
-                              "(warned once per rank)", tag[i], b.c.d, b.cell, update->ntimestep, morse_.r0);
+                              "(warned once per rank)", tag[i], sd, b.cell, update->ntimestep, morse_.r0);
       }
     }
   }
