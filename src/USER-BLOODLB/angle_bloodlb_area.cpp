@@ -15,7 +15,7 @@
 #include "memory.h"
 #include "neighbor.h"
 
-#include "bloodlb_membrane_args.h"
+#include "bloodlb_args.h"
 #include "membrane.h"
 
 #include <cmath>
@@ -45,6 +45,12 @@ void AngleBloodlbArea::allocate()
   for (int i = 1; i <= n; i++) setflag[i] = 0;
 }
 
+// LAMMPS's default settings() ignores what follows the style name
+void AngleBloodlbArea::settings(int narg, char **arg)
+{
+  bloodlb_args::Parser(error, "Angle bloodlb/area").none(narg, arg, 0, "angle_style bloodlb/area");
+}
+
 /* ----------------------------------------------------------------------
    angle_coeff N kd K [A0 A]
 ------------------------------------------------------------------------- */
@@ -57,17 +63,17 @@ void AngleBloodlbArea::coeff(int narg, char **arg)
   int ilo, ihi;
   utils::bounds(FLERR, arg[0], 1, atom->nangletypes, ilo, ihi, error);
 
+  using namespace bloodlb_args;
+  Parser p(error, "Angle bloodlb/area");
   double k = -1.0, a0 = 0.0;
   for (int iarg = 1; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) error->all(FLERR, "Angle bloodlb/area: keyword '{}' needs a value", key);
-    const std::string what = "Angle bloodlb/area: '" + key + "'";
-    using namespace bloodlb_args;
-    if (key == "kd") k = number(error, what, arg[iarg + 1], NONNEGATIVE);
-    else if (key == "A0") a0 = number(error, what, arg[iarg + 1], POSITIVE);
-    else error->all(FLERR, "Angle bloodlb/area: unknown keyword '{}' (expected kd or A0)", key);
+    p.need(iarg, narg, arg, 1);
+    if (key == "kd") k = p.real(key, arg[iarg + 1], nonnegative());
+    else if (key == "A0") a0 = p.real(key, arg[iarg + 1], positive());
+    else p.unknown(arg[iarg], {"kd", "A0"});
   }
-  if (k < 0.0) error->all(FLERR, "Angle bloodlb/area: missing 'kd' (local area constant)");
+  if (k < 0.0) p.fail("missing 'kd' (local area constant)");
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {

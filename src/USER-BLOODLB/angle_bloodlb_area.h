@@ -21,6 +21,7 @@ class AngleBloodlbArea : public Angle {
   AngleBloodlbArea(class LAMMPS *);
   ~AngleBloodlbArea() override;
   void compute(int, int) override;
+  void settings(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
   double equilibrium_angle(int) override;

@@ -16,7 +16,7 @@
 #include "neighbor.h"
 #include "update.h"
 
-#include "bloodlb_membrane_args.h"
+#include "bloodlb_args.h"
 
 #include <cmath>
 #include <cstring>
@@ -57,6 +57,12 @@ void BondWlcPow::allocate()
   params_.assign(n + 1, mb::MembraneParams());
 }
 
+// LAMMPS's default settings() ignores what follows the style name
+void BondWlcPow::settings(int narg, char **arg)
+{
+  bloodlb_args::Parser(error, "Bond wlc/pow").none(narg, arg, 0, "bond_style wlc/pow");
+}
+
 /* ----------------------------------------------------------------------
    bond_coeff N mu0 G (temp T | kBT E) [x0 X] [m M] [l0 L]
 ------------------------------------------------------------------------- */
@@ -71,29 +77,24 @@ void BondWlcPow::coeff(int narg, char **arg)
   int ilo, ihi;
   utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
 
+  using namespace bloodlb_args;
+  Parser p(error, "Bond wlc/pow");
   double mu = -1.0, e = -1.0, xr = 1.0 / 2.2, m = 2.0, l0 = 0.0;
   for (int iarg = 1; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) error->all(FLERR, "Bond wlc/pow: keyword '{}' needs a value", key);
-    const std::string what = "Bond wlc/pow: '" + key + "'";
+    p.need(iarg, narg, arg, 1);
     const char *val = arg[iarg + 1];
-    using namespace bloodlb_args;
-    if (key == "mu0") mu = number(error, what, val, POSITIVE);
-    else if (key == "temp") e = force->boltz * number(error, what, val, POSITIVE);
-    else if (key == "kBT") e = number(error, what, val, POSITIVE);
-    else if (key == "x0") {
-      xr = number(error, what, val, POSITIVE);
-      if (xr >= 1.0) error->all(FLERR, "Bond wlc/pow: 'x0' = l0/l_max must be < 1, got '{}'", val);
-    } else if (key == "m") {
-      m = number(error, what, val, POSITIVE);
-      if (m <= 1.0) error->all(FLERR, "Bond wlc/pow: 'm' must be > 1, got '{}'", val);
-    } else if (key == "l0") l0 = number(error, what, val, POSITIVE);
-    else
-      error->all(FLERR, "Bond wlc/pow: unknown keyword '{}' (expected mu0, temp, kBT, x0, m or l0)",
-                 key);
+    if (key == "mu0") mu = p.real(key, val, positive());
+    else if (key == "temp") e = force->boltz * p.real(key, val, positive());
+    else if (key == "kBT") e = p.real(key, val, positive());
+    else if (key == "x0") xr = p.real(key, val, between(0.0, 1.0, true, true), "l0/l_max");
+    else if (key == "m") m = p.real(key, val, above(1.0));
+    else if (key == "l0") l0 = p.real(key, val, positive());
+    else p.unknown(arg[iarg], {"mu0", "temp", "kBT", "x0", "m", "l0"});
   }
-  if (mu < 0.0) error->all(FLERR, "Bond wlc/pow: missing 'mu0' (shear modulus)");
-  if (e < 0.0) error->all(FLERR, "Bond wlc/pow: missing 'temp' or 'kBT'");
+  if (p.given("temp") && p.given("kBT")) p.fail("give either 'temp' or 'kBT', not both");
+  if (mu < 0.0) p.fail("missing 'mu0' (shear modulus)");
+  if (e < 0.0) p.fail("missing 'temp' or 'kBT'");
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {

@@ -25,6 +25,7 @@ class BondWlcPow : public Bond {
   BondWlcPow(class LAMMPS *);
   ~BondWlcPow() override;
   void compute(int, int) override;
+  void settings(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
   double equilibrium_distance(int) override;

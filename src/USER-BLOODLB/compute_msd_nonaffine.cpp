@@ -12,6 +12,7 @@
 #include "error.h"
 #include "fix_bloodlb_nonaffine.h"
 #include "group.h"
+#include "bloodlb_args.h"
 #include "memory.h"
 #include "modify.h"
 #include "update.h"
@@ -21,9 +22,7 @@ using namespace LAMMPS_NS;
 ComputeMSDNonaffine::ComputeMSDNonaffine(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), fix_(nullptr), nmax_(0), disp_(nullptr)
 {
-  if (narg != 3)
-    error->all(FLERR, "Illegal compute msd/nonaffine command: expected 'compute ID group msd/nonaffine', "
-                      "got {} extra argument(s)", narg - 3);
+  bloodlb_args::Parser(error, "Compute msd/nonaffine").none(narg, arg, 3, "compute ID group msd/nonaffine");
   vector_flag = 1;
   size_vector = 12;
   extvector = 0;

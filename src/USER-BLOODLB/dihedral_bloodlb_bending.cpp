@@ -15,7 +15,7 @@
 #include "memory.h"
 #include "neighbor.h"
 
-#include "bloodlb_membrane_args.h"
+#include "bloodlb_args.h"
 #include "membrane.h"
 
 #include <cmath>
@@ -53,6 +53,12 @@ void DihedralBloodlbBending::allocate()
   for (int i = 1; i <= n; i++) setflag[i] = 0;
 }
 
+// LAMMPS's default settings() ignores what follows the style name
+void DihedralBloodlbBending::settings(int narg, char **arg)
+{
+  bloodlb_args::Parser(error, "Dihedral bloodlb/bending").none(narg, arg, 0, "dihedral_style bloodlb/bending");
+}
+
 /* ----------------------------------------------------------------------
    dihedral_coeff N kc K [theta0 DEGREES]
 ------------------------------------------------------------------------- */
@@ -67,25 +73,20 @@ void DihedralBloodlbBending::coeff(int narg, char **arg)
 
   double k = -1.0, th = 0.0;
   int thset = 0;
+  using namespace bloodlb_args;
+  Parser p(error, "Dihedral bloodlb/bending");
   for (int iarg = 1; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (iarg + 1 >= narg)
-      error->all(FLERR, "Dihedral bloodlb/bending: keyword '{}' needs a value", key);
-    const std::string what = "Dihedral bloodlb/bending: '" + key + "'";
-    using namespace bloodlb_args;
-    if (key == "kc") k = number(error, what, arg[iarg + 1], NONNEGATIVE);
+    p.need(iarg, narg, arg, 1);
+    if (key == "kc") k = p.real(key, arg[iarg + 1], nonnegative());
     else if (key == "theta0") {
-      th = number(error, what, arg[iarg + 1], ANY);
-      if (th <= -180.0 || th > 180.0)
-        error->all(FLERR, "Dihedral bloodlb/bending: 'theta0' must be in (-180, 180] degrees, "
-                          "got '{}'", arg[iarg + 1]);
+      th = p.real(key, arg[iarg + 1], between(-180.0, 180.0, true, false), "degrees");
       th *= MathConst::MY_PI / 180.0;
       thset = 1;
     } else
-      error->all(FLERR, "Dihedral bloodlb/bending: unknown keyword '{}' (expected kc or theta0)",
-                 key);
+      p.unknown(arg[iarg], {"kc", "theta0"});
   }
-  if (k < 0.0) error->all(FLERR, "Dihedral bloodlb/bending: missing 'kc' (bending modulus)");
+  if (k < 0.0) p.fail("missing 'kc' (bending modulus)");
 
   // the mapping k_c -> k_b lives in the core, with the other moduli
   mb::MembraneInput in;

@@ -22,6 +22,7 @@ class DihedralBloodlbBending : public Dihedral {
   DihedralBloodlbBending(class LAMMPS *);
   ~DihedralBloodlbBending() override;
   void compute(int, int) override;
+  void settings(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
   void write_restart(FILE *) override;

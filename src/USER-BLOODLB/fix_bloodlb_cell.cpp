@@ -19,7 +19,7 @@
 #include "memory.h"
 #include "update.h"
 
-#include "bloodlb_membrane_args.h"
+#include "bloodlb_args.h"
 #include "membrane.h"
 
 #include <algorithm>
@@ -38,18 +38,16 @@ FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
   if (narg < 5)
     error->all(FLERR, "Illegal fix bloodlb/cell command: expected 'fix ID group bloodlb/cell "
                       "ka K_A kv K_V'");
-  bool have = false;
+  using namespace bloodlb_args;
+  Parser p(error, "Fix bloodlb/cell");
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) error->all(FLERR, "Fix bloodlb/cell: keyword '{}' needs a value", key);
-    const std::string what = "Fix bloodlb/cell: '" + key + "'";
-    using namespace bloodlb_args;
-    if (key == "ka") ka_ = number(error, what, arg[iarg + 1], NONNEGATIVE);
-    else if (key == "kv") kv_ = number(error, what, arg[iarg + 1], NONNEGATIVE);
-    else error->all(FLERR, "Fix bloodlb/cell: unknown keyword '{}' (expected ka or kv)", key);
-    have = true;
+    p.need(iarg, narg, arg, 1);
+    if (key == "ka") ka_ = p.real(key, arg[iarg + 1], nonnegative());
+    else if (key == "kv") kv_ = p.real(key, arg[iarg + 1], nonnegative());
+    else p.unknown(arg[iarg], {"ka", "kv"});
   }
-  if (!have) error->all(FLERR, "Fix bloodlb/cell: give at least one of 'ka' and 'kv'");
+  if (!p.given("ka") && !p.given("kv")) p.fail("give at least one of 'ka' and 'kv'");
 
   scalar_flag = 1;
   extscalar = 1;

@@ -6,6 +6,7 @@
 #include "fix_bloodlb_fluid.h"
 
 #include "coupling.h"
+#include "bloodlb_args.h"
 
 #include "atom.h"
 
@@ -118,114 +119,86 @@ void FixBloodlbFluid::pre_exchange()
 }
 
 /* ----------------------------------------------------------------------
-   argument parsing: every failure names the argument and what was expected
+   argument parsing (bloodlb_args.h): every failure names the argument and what was expected
 ------------------------------------------------------------------------- */
-
-double FixBloodlbFluid::number(const char *key, const char *val, bool positive)
-{
-  char *end = nullptr;
-  errno = 0;
-  const double v = std::strtod(val, &end);
-  if (end == val || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-    error->all(FLERR, "Fix bloodlb/fluid: '{}' expects a {}number, got '{}'", key,
-               positive ? "positive " : "", val);
-  if (positive && !(v > 0.0))
-    error->all(FLERR, "Fix bloodlb/fluid: '{}' expects a positive number, got '{}'", key, val);
-  return v;
-}
-
-int FixBloodlbFluid::integer(const char *key, const char *val, int minval)
-{
-  char *end = nullptr;
-  errno = 0;
-  const long v = std::strtol(val, &end, 10);
-  if (end == val || *end != '\0' || errno == ERANGE || v < minval || v > INT_MAX)
-    error->all(FLERR, "Fix bloodlb/fluid: '{}' expects an integer >= {}, got '{}'", key, minval, val);
-  return (int) v;
-}
 
 void FixBloodlbFluid::parse(int narg, char **arg)
 {
+  using namespace bloodlb_args;
+  Parser p(error, "Fix bloodlb/fluid");
   if (narg < 5 || strcmp(arg[3], "dx") != 0)
     error->all(FLERR, "Illegal fix bloodlb/fluid command: expected 'fix ID group bloodlb/fluid dx "
                       "<spacing> keyword value ...', got '{}' after the style",
                narg > 3 ? arg[3] : "nothing");
-  dx_ = number("dx", arg[4], true);
-  bool mu_given = false;
-  auto need = [&](int iarg, int n) {
-    if (iarg + n >= narg)
-      error->all(FLERR, "Fix bloodlb/fluid: keyword '{}' needs {} value{}", arg[iarg], n,
-                 n > 1 ? "s" : "");
-  };
+  dx_ = p.real("dx", arg[4], positive());
   for (int iarg = 5; iarg < narg;) {
     const char *key = arg[iarg];
     if (strcmp(key, "viscosity") == 0) {
-      need(iarg, 1);
-      mu_ = number("viscosity", arg[iarg + 1], true);
-      mu_given = true;
+      p.need(iarg, narg, arg, 1, "mu");
+      mu_ = p.real(key, arg[iarg + 1], positive());
       iarg += 2;
     } else if (strcmp(key, "density") == 0) {
-      need(iarg, 1);
-      rho0_ = number("density", arg[iarg + 1], true);
+      p.need(iarg, narg, arg, 1, "rho");
+      rho0_ = p.real(key, arg[iarg + 1], positive());
       iarg += 2;
     } else if (strcmp(key, "tau") == 0) {
-      need(iarg, 1);
-      tau_ = number("tau", arg[iarg + 1], true);
+      p.need(iarg, narg, arg, 1, "tau");
+      // tau <= 1/2 passes here: set_tau() explains what it does to BGK
+      tau_ = p.real(key, arg[iarg + 1], positive());
       tau_given_ = true;
       iarg += 2;
     } else if (strcmp(key, "force") == 0) {
-      need(iarg, 3);
-      body_force_[0] = number("force fx", arg[iarg + 1], false);
-      body_force_[1] = number("force fy", arg[iarg + 2], false);
-      body_force_[2] = number("force fz", arg[iarg + 3], false);
+      p.need(iarg, narg, arg, 3, "fx fy fz");
+      body_force_[0] = p.real("force fx", arg[iarg + 1]);
+      body_force_[1] = p.real("force fy", arg[iarg + 2]);
+      body_force_[2] = p.real("force fz", arg[iarg + 3]);
       iarg += 4;
     } else if (strcmp(key, "init") == 0) {
-      need(iarg, 1);
+      p.need(iarg, narg, arg, 1, "style");
       const char *s = arg[iarg + 1];
-      if (strcmp(s, "rest") == 0) {
-        init_style_ = Init::REST;
-        iarg += 2;
-      } else if (strcmp(s, "couette") == 0) {
-        init_style_ = Init::COUETTE;
-        iarg += 2;
-      } else if (strcmp(s, "wave") == 0) {
-        if (iarg + 3 >= narg)
-          error->all(FLERR, "Fix bloodlb/fluid: 'init wave' needs 2 values: amplitude and mode number");
-        init_style_ = Init::WAVE;
-        init_amp_ = number("init wave amplitude", arg[iarg + 2], false);
-        init_n_ = integer("init wave mode number", arg[iarg + 3], 1);
-        iarg += 4;
-      } else if (strcmp(s, "random") == 0) {
-        if (iarg + 4 >= narg)
-          error->all(FLERR, "Fix bloodlb/fluid: 'init random' needs 3 values: velocity amplitude, "
-                            "relative density amplitude and seed");
-        init_style_ = Init::RANDOM;
-        init_amp_ = number("init random velocity amplitude", arg[iarg + 2], false);
-        init_density_amp_ = number("init random density amplitude", arg[iarg + 3], false);
-        if (init_amp_ < 0.0 || init_density_amp_ < 0.0 || init_density_amp_ >= 1.0)
-          error->all(FLERR, "Fix bloodlb/fluid: 'init random' amplitudes must be >= 0 and the "
-                            "density amplitude below 1, got '{}' '{}'", arg[iarg + 2], arg[iarg + 3]);
-        init_seed_ = integer("init random seed", arg[iarg + 4], 1);
-        iarg += 5;
-      } else
-        error->all(FLERR, "Fix bloodlb/fluid: 'init' expects rest, couette, wave or random, got '{}'", s);
+      switch (p.choice(key, s, {"rest", "couette", "wave", "random"})) {
+        case 0:
+          init_style_ = Init::REST;
+          iarg += 2;
+          break;
+        case 1:
+          init_style_ = Init::COUETTE;
+          iarg += 2;
+          break;
+        case 2:
+          if (iarg + 3 >= narg)
+            p.fail("'init wave' expects 2 values (amplitude and mode number)");
+          init_style_ = Init::WAVE;
+          init_amp_ = p.real("init wave amplitude", arg[iarg + 2]);
+          init_n_ = p.integer("init wave mode number", arg[iarg + 3], 1);
+          iarg += 4;
+          break;
+        default:
+          if (iarg + 4 >= narg)
+            p.fail("'init random' expects 3 values (velocity amplitude, relative density "
+                   "amplitude and seed)");
+          init_style_ = Init::RANDOM;
+          init_amp_ = p.real("init random velocity amplitude", arg[iarg + 2], nonnegative());
+          init_density_amp_ =
+              p.real("init random density amplitude", arg[iarg + 3], between(0.0, 1.0, false, true));
+          init_seed_ = p.integer("init random seed", arg[iarg + 4], 1);
+          iarg += 5;
+      }
     } else if (strcmp(key, "vtk") == 0) {
-      need(iarg, 2);
-      vtk_every_ = integer("vtk", arg[iarg + 1], 1);
+      p.need(iarg, narg, arg, 2, "N prefix");
+      vtk_every_ = p.integer(key, arg[iarg + 1], 1);
       vtk_prefix_ = arg[iarg + 2];
       iarg += 3;
     } else if (strcmp(key, "mach") == 0) {
-      need(iarg, 1);
-      mach_warn_ = number("mach", arg[iarg + 1], true);
+      p.need(iarg, narg, arg, 1, "Ma");
+      mach_warn_ = p.real(key, arg[iarg + 1], positive());
       iarg += 2;
     } else
-      error->all(FLERR, "Fix bloodlb/fluid: unknown keyword '{}' (expected viscosity, density, tau, "
-                        "force, init, vtk or mach)", key);
+      p.unknown(key, {"viscosity", "density", "tau", "force", "init", "vtk", "mach"});
   }
-  if (mu_given && tau_given_)
-    error->all(FLERR, "Fix bloodlb/fluid: give either 'viscosity' or 'tau', not both");
-  if (!mu_given && !tau_given_)
-    error->all(FLERR, "Fix bloodlb/fluid: missing 'viscosity <mu>' (or 'tau <tau>')");
+  const bool mu_given = p.given("viscosity");
+  if (mu_given && tau_given_) p.fail("give either 'viscosity' or 'tau', not both");
+  if (!mu_given && !tau_given_) p.fail("missing 'viscosity <mu>' (or 'tau <tau>')");
   if (igroup != 0 && comm->me == 0)
     error->warning(FLERR, "Fix bloodlb/fluid: the fluid fills the whole box; group '{}' is ignored",
                    arg[1]);

@@ -88,8 +88,6 @@ class FixBloodlbFluid : public Fix {
   bigint step_count_;
 
   void parse(int narg, char **arg);
-  double number(const char *key, const char *val, bool positive);
-  int integer(const char *key, const char *val, int minval);
   void node_position(long long gidx, int g[3], double x[3]) const;
   void warn_mach();
   void set_decomposition();

@@ -36,7 +36,7 @@
 #include "update.h"
 #include "utils.h"
 
-#include "bloodlb_membrane_args.h"
+#include "bloodlb_args.h"
 
 #include <algorithm>
 #include <array>
@@ -54,40 +54,36 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
     kappa_(0.0), close_warned_(false)
 {
   morse_.De = morse_.beta = morse_.r0 = -1.0;
+  using namespace bloodlb_args;
+  Parser p(error, "Fix bloodlb/morse");
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) error->all(FLERR, "Fix bloodlb/morse: keyword '{}' needs a value", key);
+    p.need(iarg, narg, arg, 1);
     const char *val = arg[iarg + 1];
-    const std::string what = "Fix bloodlb/morse: '" + key + "'";
-    using namespace bloodlb_args;
     if (key == "membrane") {
       mgroup_id_ = val;
-      if (group->find(mgroup_id_) < 0)
-        error->all(FLERR, "Fix bloodlb/morse: membrane group '{}' does not exist", mgroup_id_);
+      if (group->find(mgroup_id_) < 0) p.fail(fmt::format("membrane group '{}' does not exist", val));
     } else if (key == "De") {
-      morse_.De = number(error, what, val, POSITIVE);
+      morse_.De = p.real(key, val, positive());
     } else if (key == "beta") {
-      morse_.beta = number(error, what, val, POSITIVE);
+      morse_.beta = p.real(key, val, positive());
     } else if (key == "r0") {
-      morse_.r0 = number(error, what, val, POSITIVE);
+      morse_.r0 = p.real(key, val, positive());
     } else if (key == "lmax") {
-      lmax_user_ = number(error, what, val, POSITIVE);
+      lmax_user_ = p.real(key, val, positive());
     } else if (key == "np") {
       np_id_ = val;
     } else if (key == "implicit") {
-      if (strcmp(val, "yes") == 0) implicit_ = true;
-      else if (strcmp(val, "no") == 0) implicit_ = false;
-      else error->all(FLERR, "Fix bloodlb/morse: 'implicit' expects yes or no, got '{}'", val);
+      implicit_ = p.choice(key, val, {"yes", "no"}) == 0;
     } else
-      error->all(FLERR, "Fix bloodlb/morse: unknown keyword '{}' (expected membrane, De, beta, r0, "
-                        "implicit, np or lmax)", key);
+      p.unknown(arg[iarg], {"membrane", "De", "beta", "r0", "implicit", "np", "lmax"});
   }
-  if (mgroup_id_.empty()) error->all(FLERR, "Fix bloodlb/morse: missing 'membrane <group-ID>'");
-  if (morse_.De < 0.0) error->all(FLERR, "Fix bloodlb/morse: missing 'De <energy>'");
-  if (morse_.beta < 0.0) error->all(FLERR, "Fix bloodlb/morse: missing 'beta <1/length>'");
-  if (morse_.r0 < 0.0) error->all(FLERR, "Fix bloodlb/morse: missing 'r0 <length>'");
+  if (mgroup_id_.empty()) p.fail("missing 'membrane <group-ID>'");
+  if (morse_.De < 0.0) p.fail("missing 'De <energy>'");
+  if (morse_.beta < 0.0) p.fail("missing 'beta <1/length>'");
+  if (morse_.r0 < 0.0) p.fail("missing 'r0 <length>'");
   if (mgroup_id_ == group->names[igroup])
-    error->all(FLERR, "Fix bloodlb/morse: the NP group and the membrane group are both '{}'", mgroup_id_);
+    p.fail(fmt::format("the NP group and the membrane group are both '{}'", mgroup_id_));
 
   scalar_flag = 1;    // the energy
   extscalar = 1;

@@ -20,6 +20,7 @@
 #include "fix_bloodlb_np.h"
 
 #include "coupling.h"
+#include "bloodlb_args.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -76,53 +77,36 @@ FixBloodlbNP::FixBloodlbNP(LAMMPS *lmp, int narg, char **arg) :
   time_integrate = 1;
   scalar_flag = 1;    // the friction constant g in use (0: none)
   extscalar = 0;
-  auto number = [&](const char *key, const char *val) {
-    char *end = nullptr;
-    errno = 0;
-    const double v = std::strtod(val, &end);
-    if (end == val || *end != '\0' || errno == ERANGE || !(v > 0.0) || !std::isfinite(v))
-      error->all(FLERR, "Fix bloodlb/np: '{}' expects a positive number, got '{}'", key, val);
-    return v;
-  };
-  for (int iarg = 3; iarg < narg;) {
+  using namespace bloodlb_args;
+  Parser p(error, "Fix bloodlb/np");
+  for (int iarg = 3; iarg < narg; iarg += 2) {
     const char *key = arg[iarg];
-    if (iarg + 1 >= narg) error->all(FLERR, "Fix bloodlb/np: keyword '{}' needs a value", key);
+    p.need(iarg, narg, arg, 1);
     const char *val = arg[iarg + 1];
     if (strcmp(key, "fluid") == 0) {
       fluid_id_ = val;
     } else if (strcmp(key, "temp") == 0) {
-      temperature_ = number("temp", val);
+      temperature_ = p.real(key, val, positive());
     } else if (strcmp(key, "seed") == 0) {
-      char *end = nullptr;
-      const long s = std::strtol(val, &end, 10);
-      if (end == val || *end != '\0' || s < 1 || s > INT_MAX)
-        error->all(FLERR, "Fix bloodlb/np: 'seed' expects a positive integer, got '{}'", val);
-      seed_ = (int) s;
+      seed_ = p.integer(key, val, 1);
     } else if (strcmp(key, "radius") == 0) {
       if (strcmp(val, "atom") == 0) {
         if (!atom->radius_flag)
-          error->all(FLERR, "Fix bloodlb/np: 'radius atom' needs per-atom radii (atom_style sphere)");
+          p.fail("'radius atom' needs per-atom radii (atom_style sphere)");
         radius_ = 0.0;
       } else
-        radius_ = number("radius", val);
+        radius_ = p.real(key, val, positive(), "or 'atom'");
     } else if (strcmp(key, "coupling") == 0) {
-      if (strcmp(val, "one-way") == 0)
-        two_way_ = false;
-      else if (strcmp(val, "two-way") == 0)
-        two_way_ = true;
-      else
-        error->all(FLERR, "Fix bloodlb/np: 'coupling' expects one-way or two-way, got '{}'", val);
+      two_way_ = p.choice(key, val, {"one-way", "two-way"}) == 1;
     } else if (strcmp(key, "friction_g") == 0) {
       if (strcmp(val, "none") == 0)
         friction_g_ = 0.0;
       else if (strcmp(val, "auto") == 0)
         friction_g_ = -1.0;
       else
-        friction_g_ = number("friction_g", val);
+        friction_g_ = p.real(key, val, positive(), "or 'auto' or 'none'");
     } else
-      error->all(FLERR, "Fix bloodlb/np: unknown keyword '{}' (expected fluid, temp, seed, radius, coupling or "
-                        "friction_g)", key);
-    iarg += 2;
+      p.unknown(key, {"fluid", "temp", "seed", "radius", "coupling", "friction_g"});
   }
   if (fluid_id_.empty()) error->all(FLERR, "Fix bloodlb/np: missing 'fluid <fix-ID>' of a fix bloodlb/fluid");
   if (temperature_ < 0.0) error->all(FLERR, "Fix bloodlb/np: missing 'temp <T>'");

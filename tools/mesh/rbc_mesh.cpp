@@ -19,11 +19,13 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -133,26 +135,31 @@ bool write_rest(const std::string &path, const std::string &mol, const mesh::Tri
   return std::fclose(f) == 0;
 }
 
-// strict numbers: "--nv 6x0" or "--scale big" is an error, not 6 or 0
-int int_arg(const std::string &opt, const char *text)
+// strict numbers, one wording ("<option> expects <what>, got '<text>'", as the LAMMPS styles):
+// "--nv 6x0" or "--scale big" is an error, not 6 or 0
+[[noreturn]] void expects(const std::string &opt, const std::string &what, const char *text)
+{
+  std::fprintf(stderr, "rbc_mesh: %s expects %s, got '%s'\n", opt.c_str(), what.c_str(), text);
+  std::exit(2);
+}
+
+int int_arg(const std::string &opt, const char *text, long lo)
 {
   char *end = nullptr;
+  errno = 0;
   const long v = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || v < INT_MIN || v > INT_MAX) {
-    std::fprintf(stderr, "rbc_mesh: %s expects an integer, got '%s'\n", opt.c_str(), text);
-    std::exit(2);
-  }
+  if (end == text || *end != '\0' || errno == ERANGE || v < lo || v > INT_MAX)
+    expects(opt, lo == 0 ? "an integer >= 0" : "a positive integer", text);
   return (int) v;
 }
 
-double real_arg(const std::string &opt, const char *text)
+double positive_arg(const std::string &opt, const char *text)
 {
   char *end = nullptr;
+  errno = 0;
   const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) {
-    std::fprintf(stderr, "rbc_mesh: %s expects a number, got '%s'\n", opt.c_str(), text);
-    std::exit(2);
-  }
+  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v) || !(v > 0.0))
+    expects(opt, "a positive number", text);
   return v;
 }
 
@@ -170,33 +177,32 @@ int main(int argc, char **argv)
   int n = 0, nv_target = 0, sweeps = -1, iterations = 4000, seed = 1;    // sweeps -1: per mesh
   double scale = 1.0;
   std::string out, rest, kind = "icosphere";
+  std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> const char * {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "rbc_mesh: %s needs a value\n", a.c_str());
+      if (i + 1 >= argc) expects(a, "a value", "nothing");
+      if (!seen.insert(a).second) {
+        std::fprintf(stderr, "rbc_mesh: %s is given twice\n", a.c_str());
         std::exit(2);
       }
       return argv[++i];
     };
-    if (a == "--n") n = int_arg(a, value());
-    else if (a == "--nv") nv_target = int_arg(a, value());
+    if (a == "--n") n = int_arg(a, value(), 1);
+    else if (a == "--nv") nv_target = int_arg(a, value(), 1);
     else if (a == "--out") out = value();
     else if (a == "--rest") rest = value();
-    else if (a == "--scale") scale = real_arg(a, value());
-    else if (a == "--smooth") {
-      sweeps = int_arg(a, value());
-      require(sweeps >= 0, "--smooth must be >= 0");
-    }
+    else if (a == "--scale") scale = positive_arg(a, value());
+    else if (a == "--smooth") sweeps = int_arg(a, value(), 0);
     else if (a == "--mesh") kind = value();
-    else if (a == "--iterations") iterations = int_arg(a, value());
-    else if (a == "--seed") seed = int_arg(a, value());
+    else if (a == "--iterations") iterations = int_arg(a, value(), 0);
+    else if (a == "--seed") seed = int_arg(a, value(), 0);
     else if (a == "-h" || a == "--help") {
       usage(stdout);
       return 0;
     } else {
-      std::fprintf(stderr, "rbc_mesh: unknown argument %s\n", a.c_str());
-      usage(stderr);
+      // one line: the usage is -h
+      std::fprintf(stderr, "rbc_mesh: unknown argument '%s' (rbc_mesh -h lists them)\n", a.c_str());
       return 2;
     }
   }
@@ -209,9 +215,6 @@ int main(int argc, char **argv)
     std::fprintf(stderr, "rbc_mesh: --mesh spread needs --nv NV with NV >= 12 (not --n)\n");
     return 2;
   }
-  require(scale > 0, "--scale must be > 0");
-  require(iterations >= 0, "--iterations must be >= 0");
-  require(seed >= 0, "--seed must be >= 0");
   require(!out.empty(), "--out FILE.mol is required");
   require(spread || n > 0 || nv_target > 0, "--n N or --nv NV (> 0) is required");
   if (sweeps < 0) sweeps = spread ? 0 : 20;

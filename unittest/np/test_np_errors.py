@@ -17,19 +17,19 @@ cases = [
     ("no_temp", FL + NP + "fluid fl seed 5 radius 0.5\n", "missing 'temp <T>'"),
     ("no_seed", FL + NP + "fluid fl temp 1e-4 radius 0.5\n", "missing 'seed <integer>'"),
     ("no_radius", FL + NP + "fluid fl temp 1e-4 seed 5\n", "missing 'radius <a>'"),
-    ("value_missing", FL + NP + "fluid fl temp\n", "keyword 'temp' needs a value"),
+    ("value_missing", FL + NP + "fluid fl temp\n", "'temp' expects 1 value, got nothing"),
     ("temp_text", FL + NP + "fluid fl temp hot seed 5 radius 0.5\n", "'temp' expects a positive number, got 'hot'"),
     ("temp_negative", FL + NP + "fluid fl temp -1 seed 5 radius 0.5\n", "'temp' expects a positive number, got '-1'"),
     ("seed_zero", FL + NP + "fluid fl temp 1e-4 seed 0 radius 0.5\n", "'seed' expects a positive integer, got '0'"),
     ("seed_text", FL + NP + "fluid fl temp 1e-4 seed 1.5 radius 0.5\n", "'seed' expects a positive integer, got '1.5'"),
-    ("radius_zero", FL + NP + "fluid fl temp 1e-4 seed 5 radius 0\n", "'radius' expects a positive number, got '0'"),
+    ("radius_zero", FL + NP + "fluid fl temp 1e-4 seed 5 radius 0\n", "'radius' expects a positive number (or 'atom'), got '0'"),
     ("radius_atom_no_sphere", FL + NP + "fluid fl temp 1e-4 seed 5 radius atom\n",
      "'radius atom' needs per-atom radii (atom_style sphere)"),
     ("unknown_keyword", FL + NP + OK + " colour red\n", "unknown keyword 'colour'"),
     ("fluid_missing", FL + NP + OK.replace("fluid fl", "fluid nope") + "\nrun 1\n", "fluid fix 'nope' does not exist"),
     ("fluid_wrong_style", FL + "fix nv all nve\n" + NP + OK.replace("fluid fl", "fluid nv") + "\nrun 1\n",
      "fix 'nv' is a nve, not a bloodlb/fluid"),
-    ("compute_args", FL + "compute m all msd/nonaffine extra\n", "expected 'compute ID group msd/nonaffine'"),
+    ("compute_args", FL + "compute m all msd/nonaffine extra\n", "takes no arguments ('compute ID group msd/nonaffine'), got 'extra' (argument 4)"),
 ]
 for name, body, expect in cases:
     ck.error(a.lmp, a.workdir, BOX + body, name, expect)

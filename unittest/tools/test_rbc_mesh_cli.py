@@ -43,12 +43,12 @@ ck.check(body("s3.mol") != body("s4.mol"), "another seed gives another mesh")
 for args, msg in [(["--mesh", "spread", "--n", 8], "--mesh spread needs --nv NV"),
                   (["--mesh", "spread", "--nv", 11], "--mesh spread needs --nv NV with NV >= 12"),
                   (["--mesh", "cube", "--nv", 100], "--mesh must be icosphere or spread, not cube"),
-                  (["--mesh"], "--mesh needs a value"),
-                  (["--mesh", "spread", "--nv", 100, "--seed", -1], "--seed must be >= 0"),
-                  (["--nv", "6x0"], "--nv expects an integer, got '6x0'"),
-                  (["--nv", 100, "--scale", "big"], "--scale expects a number, got 'big'"),
-                  (["--nv", 100, "--scale", 0], "--scale must be > 0"),
-                  (["--nv", 100, "--smooth", -1], "--smooth must be >= 0")]:
+                  (["--mesh"], "--mesh expects a value, got 'nothing'"),
+                  (["--mesh", "spread", "--nv", 100, "--seed", -1], "--seed expects an integer >= 0, got '-1'"),
+                  (["--nv", "6x0"], "--nv expects a positive integer, got '6x0'"),
+                  (["--nv", 100, "--scale", "big"], "--scale expects a positive number, got 'big'"),
+                  (["--nv", 100, "--scale", 0], "--scale expects a positive number, got '0'"),
+                  (["--nv", 100, "--smooth", -1], "--smooth expects an integer >= 0, got '-1'")]:
     out = mol("bad.mol")
     if os.path.exists(out):
         os.remove(out)
