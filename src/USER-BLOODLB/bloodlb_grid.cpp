@@ -71,7 +71,7 @@ ImageTap image_tap(int i, int side, const LeShift &sh, int Nx)
 }
 }    // namespace
 
-void DistributedLattice::exchange(double offset, double U)
+void DistributedLattice::exchange(double offset, double U, const Forcing *force)
 {
   // order: x (only if the sweep did not already fill it), y including x halos, z including both;
   // with several ranks along x: y on interior x, then x including y halos, then z
@@ -81,7 +81,7 @@ void DistributedLattice::exchange(double offset, double U)
   if (sh.n == 0 && sh.s == 0.0 && U == 0.0)
     exchange_dim(1);
   else
-    exchange_y_lees_edwards(offset, U);
+    exchange_y_lees_edwards(offset, U, force);
   if (!xwrap) exchange_dim(0);
   exchange_dim(2);
 }
@@ -116,7 +116,7 @@ void DistributedLattice::exchange_dim(int d)
   lat_.unpack_face(d, 1, recvhi_.data());
 }
 
-void DistributedLattice::exchange_y_lees_edwards(double offset, double U)
+void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const Forcing *force)
 {
   const int Nx = dec_.N[0], P0 = dec_.P[0], P1 = dec_.P[1];
   const int nz = lat_.nz();
@@ -193,7 +193,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U)
       buf.resize(runs_size(runs, nz));
       std::size_t m = 0;
       for (auto &r : runs) {
-        le_pack(lat_, 1, -U, r.first - mylo, r.second - mylo, buf.data() + m);
+        le_pack(lat_, 1, -U, r.first - mylo, r.second - mylo, buf.data() + m, force);
         m += (std::size_t) (r.second - r.first) * nz * 5;
       }
       if (m) {
@@ -211,7 +211,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U)
       buf.resize(runs_size(runs, nz));
       std::size_t m = 0;
       for (auto &r : runs) {
-        le_pack(lat_, 0, +U, r.first - mylo, r.second - mylo, buf.data() + m);
+        le_pack(lat_, 0, +U, r.first - mylo, r.second - mylo, buf.data() + m, force);
         m += (std::size_t) (r.second - r.first) * nz * 5;
       }
       if (m) {

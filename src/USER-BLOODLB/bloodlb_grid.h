@@ -35,8 +35,9 @@ class DistributedLattice {
   const Decomposition &decomposition() const { return dec_; }
 
   // Fill every halo. offset: x offset of the upper y image in lattice units; U: its x velocity
-  // in lattice units. With offset = U = 0 this is a plain periodic exchange.
-  void exchange(double offset, double U);
+  // in lattice units. With offset = U = 0 this is a plain periodic exchange. force: the forcing
+  // of the sweep that made the stored populations, for the node velocity of the boost.
+  void exchange(double offset, double U, const Forcing *force);
 
   // Velocity field for particle coupling, with H halo layers in y and z and the full periodic x
   // extent (requires one rank along x): u[((c*(nz+2H) + k+H)*(ny+2H) + j+H)*Nx + gx].
@@ -74,7 +75,7 @@ class DistributedLattice {
   mutable std::vector<double> vbuf_[4];    // velocity halo messages, kept between steps
 
   void exchange_dim(int d);
-  void exchange_y_lees_edwards(double offset, double U);
+  void exchange_y_lees_edwards(double offset, double U, const Forcing *force);
 };
 
 }    // namespace bloodlb

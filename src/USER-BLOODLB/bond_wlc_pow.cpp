@@ -279,7 +279,8 @@ void BondWlcPow::write_data(FILE *fp)
 
 double BondWlcPow::single(int type, double rsq, int i, int j, double &fforce)
 {
-  if (stale_) error->all(FLERR, "Bond wlc/pow: single() called before the first force evaluation");
+  // only ranks holding bonds call single(): error->all would wait for the others
+  if (stale_) error->one(FLERR, "Bond wlc/pow: single() called before the first force evaluation");
   const mb::WlcPow b = bond_of(type, i, j);
   const double r = std::sqrt(rsq);
   check_range(b, r, i, j, type);

@@ -6,12 +6,16 @@
 #include "fix_bloodlb_fluid.h"
 
 #include "coupling.h"
+#include "random.h"
 
 #include "atom.h"
 
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_deform.h"
+#include "modify.h"
+#include "utils.h"
 #include "update.h"
 
 #include <cerrno>
@@ -30,21 +34,15 @@ using LB = bloodlb::Lattice;    // LAMMPS_NS has its own Lattice class
 
 namespace {
 constexpr double SQRT3 = 1.7320508075688772;
+constexpr double DX_RELTOL = 1e-6;    // box length against a whole number of spacings
 constexpr double RESTART_MAGIC = 4.2428e9;    // marks our restart block
 constexpr double RESTART_VERSION = 2.0;    // 2: populations + the last step's per-node force
 
-uint64_t splitmix64(uint64_t x)
-{
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 // uniform in [-1,1), a pure function of (seed, node, component): any decomposition agrees
 double hash_uniform(int seed, uint64_t node, int comp)
 {
-  const uint64_t h = splitmix64(splitmix64((uint64_t) seed) ^ (node * 8 + comp));
-  return 2.0 * ((h >> 11) * (1.0 / 9007199254740992.0)) - 1.0;
+  using bloodlb::splitmix64;
+  return 2.0 * bloodlb::unit_interval(splitmix64(splitmix64((uint64_t) seed) ^ (node * 8 + comp))) - 1.0;
 }
 const char *AXIS[3] = {"x", "y", "z"};
 }    // namespace
@@ -254,15 +252,21 @@ void FixBloodlbFluid::set_decomposition()
   for (int d = 0; d < 3; ++d) {
     const double r = len[d] / dx_;
     const long n = std::lround(r);
-    if (n < 1 || std::fabs(r - (double) n) > 1e-6)
+    // relative: a box length typed with 6-8 digits is L/dx to ~1e-7 of itself, however long
+    if (n < 1 || std::fabs(r - (double) n) > DX_RELTOL * r)
       error->all(FLERR, "Fix bloodlb/fluid: box length along {} ({}) is not a whole number of lattice "
-                        "spacings dx = {}: it is {} spacings, {} off the nearest whole number {}",
-                 AXIS[d], len[d], dx_, r, r - (double) n, n < 1 ? 1 : n);
+                        "spacings dx = {}: it is {} spacings, {:.3g} of it off the nearest whole number {} "
+                        "(tolerance {:g})", AXIS[d], len[d], dx_, r, std::fabs(r - (double) n) / r,
+                 n < 1 ? 1 : n, DX_RELTOL);
     if (n > INT_MAX / 4)
       error->all(FLERR, "Fix bloodlb/fluid: {} lattice nodes along {} is too many", n, AXIS[d]);
     N_[d] = (int) n;
     boxlen_[d] = len[d];
+    h_[d] = len[d] / n;
   }
+  // the lattice spacing snaps to L/N along x; positions map onto nodes with each axis's own L/N
+  // (equal to it within DX_RELTOL), so the lattice tiles the periodic box exactly
+  dx_ = h_[0];
   bloodlb::Decomposition dec;
   const double *split[3] = {comm->xsplit, comm->ysplit, comm->zsplit};
   for (int d = 0; d < 3; ++d) {
@@ -321,6 +325,8 @@ void FixBloodlbFluid::init()
                         "was defined; the lattice cannot follow", AXIS[d], boxlen_[d], len[d]);
   if (strcmp(update->integrate_style, "verlet") != 0)
     error->all(FLERR, "Fix bloodlb/fluid requires run_style verlet");
+  check_timestep();
+  check_other_fixes();
   set_tau();
   mach_warned_ = false;
 }
@@ -378,6 +384,7 @@ void FixBloodlbFluid::setup(int /*vflag*/)
   if (!initialised_) {
     apply_initial_field();
     initialised_ = true;
+    state_dt_ = update->dt;
   }
   tilt_now_ = domain->triclinic ? domain->xy : 0.0;
   compute_stats();
@@ -410,7 +417,7 @@ void FixBloodlbFluid::lb_step()
   double offset = tilt_now_ + 0.5 * U * update->dt;
   offset_used_ = std::fmod(offset, domain->xprd);
   if (offset_used_ < 0.0) offset_used_ += domain->xprd;
-  grid_->exchange(offset / dx_, lu_.velocity_to_lattice(U));
+  grid_->exchange(offset / dx_, lu_.velocity_to_lattice(U), &forcing_);
   if (force_field_)
     apply_force_field();
   else
@@ -445,10 +452,17 @@ void FixBloodlbFluid::request_velocity_field(int halo, const char *who)
   if (comm->procgrid[0] != 1)
     error->all(FLERR, "{} needs the fluid of fix {} on one processor along x (processors 1 * *); the "
                       "grid is {}x{}x{}", who, id, comm->procgrid[0], comm->procgrid[1], comm->procgrid[2]);
+  // from the global cuts, which every rank holds: the same verdict on all ranks
   const auto &dec = grid_->decomposition();
-  if (dec.count(1) < halo || dec.count(2) < halo)
-    error->all(FLERR, "{} needs at least {} fluid layers per rank along y and z, fix {} has {} and {}", who,
-               halo, id, dec.count(1), dec.count(2));
+  for (int d = 1; d < 3; ++d)
+    for (int c = 0; c < dec.P[d]; ++c) {
+      const int n = dec.cut[d][c + 1] - dec.cut[d][c];
+      if (n < halo)
+        error->all(FLERR, "{} needs at least {} fluid layers per rank along y and z; with the processor grid "
+                          "{}x{}x{} the ranks at grid coordinate {} along {} of fix {} have {} ({} nodes over "
+                          "{} ranks): use fewer ranks along {} or a finer dx", who, halo, dec.P[0], dec.P[1],
+                   dec.P[2], c, AXIS[d], id, n, N_[d], dec.P[d], AXIS[d]);
+    }
   field_halo_ = std::max(field_halo_, halo);
 }
 
@@ -485,8 +499,8 @@ bool FixBloodlbFluid::weights(const double *x, int idx[8], double w[8]) const
   const int H = field_halo_, Nx = N_[0];
   const int ny = dec.count(1), nz = dec.count(2), NY = ny + 2 * H;
   // node coordinates; x wraps (periodic, whole x extent on this rank), y and z are local
-  const double s[3] = {(x[0] - domain->boxlo[0]) / dx_ - 0.5, (x[1] - domain->boxlo[1]) / dx_ - 0.5 - dec.lo(1),
-                       (x[2] - domain->boxlo[2]) / dx_ - 0.5 - dec.lo(2)};
+  const double s[3] = {(x[0] - domain->boxlo[0]) / h_[0] - 0.5, (x[1] - domain->boxlo[1]) / h_[1] - 0.5 - dec.lo(1),
+                       (x[2] - domain->boxlo[2]) / h_[2] - 0.5 - dec.lo(2)};
   // the stencil must lie within the halo (written so that NaN fails too)
   if (!(s[1] >= -H && s[1] < ny + H - 1 && s[2] >= -H && s[2] < nz + H - 1)) return false;
   const bloodlb::coupling::Stencil st = bloodlb::coupling::trilinear(s);
@@ -566,7 +580,71 @@ void FixBloodlbFluid::apply_force_field()
 
 void FixBloodlbFluid::reset_dt()
 {
+  check_timestep();
   set_tau();
+}
+
+// The populations are in lattice units of the timestep they were made with: the same numbers
+// with another dt are a flow dt_old/dt_new times faster, and the non-equilibrium part (the
+// stress) and the per-node force of the last step would have to be rescaled with tau too.
+// That is not done: a changed timestep stops the run instead of changing the flow.
+void FixBloodlbFluid::check_timestep() const
+{
+  if (!initialised_ || std::fabs(update->dt - state_dt_) <= 1e-12 * state_dt_) return;
+  error->all(FLERR, "Fix bloodlb/fluid: the timestep changed from {} to {} after fix {} made its fluid "
+                    "state: the populations are in lattice units of the old timestep, and with the new one "
+                    "the fluid velocity would change by a factor {:.6g}{}; set the timestep before the first "
+                    "run (or unfix and define the fluid again)", state_dt_, update->dt, id,
+             state_dt_ / update->dt, tau_given_ ? " and the viscosity (tau given) with it" : "");
+}
+
+// Fixes that change the box or the decomposition after this fix was defined.
+void FixBloodlbFluid::check_other_fixes() const
+{
+  int me = -1;
+  for (int i = 0; i < modify->nfix; ++i)
+    if (modify->fix[i] == this) me = i;
+  for (int i = 0; i < modify->nfix; ++i) {
+    const Fix *f = modify->fix[i];
+    if (!utils::strmatch(f->style, "^deform")) continue;
+    // fix deform's pre_exchange flips the box: this fix's y wrap (pre_exchange) must see the tilt
+    // before the flip, and its end_of_step the tilt before fix deform moves it
+    if (i < me)
+      error->all(FLERR, "Fix bloodlb/fluid: fix {} ({}) is defined before fix {} (bloodlb/fluid); define "
+                        "the fluid first, so that atoms crossing the sheared boundary wrap with the tilt the "
+                        "fluid's images have", f->id, f->style, id);
+    if (f->nevery != 1)
+      error->all(FLERR, "Fix bloodlb/fluid: fix {} ({}) changes the box every {} steps; the Lees-Edwards "
+                        "images move every step: use N = 1 (fix {} <group> deform 1 ...)", f->id, f->style,
+                 f->nevery, f->id);
+  }
+  // balance (or anything else) moving the sub-domain boundaries: the lattice cannot follow
+  const auto &dec = grid_->decomposition();
+  const double *split[3] = {comm->xsplit, comm->ysplit, comm->zsplit};
+  for (int d = 0; d < 3; ++d) {
+    if (comm->procgrid[d] != dec.P[d] ||
+        bloodlb::Decomposition::cuts_from_splits(split[d], dec.P[d], dec.N[d]) != dec.cut[d])
+      error->all(FLERR, "Fix bloodlb/fluid: the sub-domains along {} have moved since fix {} was defined "
+                        "(balance, or a changed processor grid), and the fluid lattice cannot follow them; "
+                        "run balance before defining fix bloodlb/fluid, not after", AXIS[d], id);
+  }
+}
+
+void FixBloodlbFluid::require_velocity_remap(int groupbit_advected, const char *who) const
+{
+  for (int i = 0; i < modify->nfix; ++i) {
+    auto *f = modify->fix[i];
+    if (!utils::strmatch(f->style, "^deform")) continue;
+    if (dynamic_cast<FixDeform *>(f) && dynamic_cast<FixDeform *>(f)->remapflag == Domain::V_REMAP) continue;
+    int mine = 0, any = 0;
+    for (int j = 0; j < atom->nlocal; ++j)
+      if ((atom->mask[j] & f->groupbit) && (atom->mask[j] & groupbit_advected)) mine = 1;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+    if (any)
+      error->all(FLERR, "{} moves its atoms with the fluid, which already carries them with the shear: fix {} "
+                        "({}) must use 'remap v' (remap x moves them affinely a second time, remap none "
+                        "leaves their velocities unmapped across the sheared boundary)", who, f->id, f->style);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -578,7 +656,7 @@ void FixBloodlbFluid::node_position(long long gidx, int g[3], double x[3]) const
   g[0] = (int) (gidx % N_[0]);
   g[1] = (int) ((gidx / N_[0]) % N_[1]);
   g[2] = (int) (gidx / ((long long) N_[0] * N_[1]));
-  for (int d = 0; d < 3; ++d) x[d] = domain->boxlo[d] + (g[d] + 0.5) * dx_;
+  for (int d = 0; d < 3; ++d) x[d] = domain->boxlo[d] + (g[d] + 0.5) * h_[d];
 }
 
 void FixBloodlbFluid::report_bad_node()
@@ -674,7 +752,7 @@ void FixBloodlbFluid::compute_stats()
   double loc[6] = {0, 0, 0, 0, 0, 0}, glob[6];
   for (int k = 0; k < lat.nz(); ++k)
     for (int j = 0; j < lat.ny(); ++j) {
-      const double y = (dec.lo(1) + j + 0.5) * dx_;
+      const double y = (dec.lo(1) + j + 0.5) * h_[1];
       for (int i = 0; i < lat.nx(); ++i) {
         double rho, jj[3];
         lat.moments(lat.idx(i, j, k), rho, jj);
@@ -833,6 +911,7 @@ void FixBloodlbFluid::restart(char *buf)
     }
   }
   initialised_ = true;
+  state_dt_ = update->dt;
 }
 
 double FixBloodlbFluid::memory_usage()

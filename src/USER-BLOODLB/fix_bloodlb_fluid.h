@@ -57,6 +57,9 @@ class FixBloodlbFluid : public Fix {
   // over ranks and images, and act on the fluid in this step's collision.
   void request_force_field(const char *who);
   bool spread_force(const double *x, const double *f);
+  // A fix that moves atoms of its group with the fluid calls this in its init: fix deform must
+  // then remap velocities, not positions, for any of them (error otherwise).
+  void require_velocity_remap(int groupbit, const char *who) const;
 
  private:
   // user parameters
@@ -77,6 +80,8 @@ class FixBloodlbFluid : public Fix {
   bloodlb::Forcing forcing_;
   int N_[3];
   double boxlen_[3];
+  double h_[3];             // L/N per axis: positions to nodes (dx_ = h_[0])
+  double state_dt_ = 0.0;   // timestep the populations are in lattice units of
   bool initialised_;
   bool mach_warned_;
   double tilt_now_;         // box tilt xy at the start of the current step
@@ -95,6 +100,8 @@ class FixBloodlbFluid : public Fix {
   void set_decomposition();
   void set_tau();
   void check_box() const;
+  void check_timestep() const;
+  void check_other_fixes() const;
   void apply_initial_field();
   double shear_velocity() const;    // velocity jump between y images (distance/time)
   void lb_step();

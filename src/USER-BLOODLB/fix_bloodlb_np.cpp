@@ -20,6 +20,7 @@
 #include "fix_bloodlb_np.h"
 
 #include "coupling.h"
+#include "random.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -27,6 +28,7 @@
 #include "error.h"
 #include "fix_bloodlb_fluid.h"
 #include "force.h"
+#include "group.h"
 #include "modify.h"
 #include "neighbor.h"
 #include "update.h"
@@ -44,23 +46,18 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-uint64_t mix(uint64_t x)
-{
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+using bloodlb::splitmix64;
 // uniform in (0,1], from a stream keyed by (seed, atom, step, k)
 double uniform(uint64_t key, int k)
 {
-  const uint64_t h = mix(key + 0x632be59bd9b4e019ULL * (uint64_t) (k + 1));
+  const uint64_t h = splitmix64(key + 0x632be59bd9b4e019ULL * (uint64_t) (k + 1));
   return ((h >> 11) + 1.0) * (1.0 / 9007199254740992.0);
 }
 // three standard normal deviates by Box-Muller
 void gaussians(int seed, tagint tag, bigint step, double g[3])
 {
-  const uint64_t key = mix(mix((uint64_t) seed) ^ mix((uint64_t) tag * 0x100000001b3ULL) ^ (uint64_t) step);
+  const uint64_t key =
+      splitmix64(splitmix64((uint64_t) seed) ^ splitmix64((uint64_t) tag * 0x100000001b3ULL) ^ (uint64_t) step);
   const double r1 = std::sqrt(-2.0 * std::log(uniform(key, 0))), t1 = 2.0 * M_PI * uniform(key, 1);
   const double r2 = std::sqrt(-2.0 * std::log(uniform(key, 2))), t2 = 2.0 * M_PI * uniform(key, 3);
   g[0] = r1 * std::cos(t1);
@@ -143,8 +140,26 @@ void FixBloodlbNP::init()
     error->all(FLERR, "Fix bloodlb/np: fix '{}' is a {}, not a bloodlb/fluid", fluid_id_,
                modify->fix[ifix]->style);
   fluid_ = dynamic_cast<FixBloodlbFluid *>(modify->fix[ifix]);
-  if (!(fluid_->relaxation_time() > 0.5))
-    error->all(FLERR, "Fix bloodlb/np: define fix {} (bloodlb/fluid) before fix {}", fluid_id_, id);
+  // (the order of this fix and the fluid's does not matter: the field is requested here and
+  // computed in the fluid's setup, and the two act in different phases of the step)
+  fluid_->require_velocity_remap(groupbit, "Fix bloodlb/np");
+  if (radius_ == 0.0) {
+    // the first atom (lowest ID) with a radius that is not positive, on every rank
+    long long bad = LLONG_MAX;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if ((atom->mask[i] & groupbit) && !(atom->radius[i] > 0.0)) bad = std::min(bad, (long long) atom->tag[i]);
+    long long badall = LLONG_MAX;
+    MPI_Allreduce(&bad, &badall, 1, MPI_LONG_LONG, MPI_MIN, world);
+    if (badall != LLONG_MAX) {
+      double r = HUGE_VAL, rall = HUGE_VAL;
+      for (int i = 0; i < atom->nlocal; ++i)
+        if ((long long) atom->tag[i] == badall) r = atom->radius[i];
+      MPI_Allreduce(&r, &rall, 1, MPI_DOUBLE, MPI_MIN, world);
+      error->all(FLERR, "Fix bloodlb/np: 'radius atom' needs a positive radius for every atom of group {}; atom {} "
+                        "has radius {} (set its diameter, e.g. with the set command)", group->names[igroup],
+                 badall, rall);
+    }
+  }
   // two layers of velocity halo: atoms may stray up to half the skin beyond their sub-domain
   // between re-neighbourings
   fluid_->request_velocity_field(2, "Fix bloodlb/np");

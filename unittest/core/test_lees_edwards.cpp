@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
+#include <vector>
 
 using namespace bloodlb;
 using namespace bloodlb::d3q19;
@@ -73,6 +75,80 @@ TEST(LeBoost, MapsEquilibriumToBoostedEquilibrium)
     le_boost(f, sign, V, out);
     const Crossing cr = crossing(1, sign);
     for (int a = 0; a < 5; ++a) EXPECT_NEAR(out[a], g[cr.q[a]], 1e-16);
+  }
+}
+
+// Post-collision populations of a node with velocity u under a force F (Guo): J* = rho u + F/2.
+// h carries the F/2 and no mass; with F_y = 0 it carries no mass across y either.
+static void forced_node(double rho, const double u[3], const double F[3], double f[Q], double h[Q])
+{
+  Lattice::equilibrium(rho, u, f);
+  for (int q = 0; q < Q; ++q) {
+    h[q] = 1.5 * w[q] * (c[q][0] * F[0] + c[q][1] * F[1] + c[q][2] * F[2]);
+    f[q] += h[q];
+  }
+}
+
+TEST(LeBoost, UsesTheNodeVelocityUnderAForce)
+{
+  // the boost is feq(u) -> feq(u + V) at the node's velocity u = (J* - F/2)/rho, leaving the
+  // force's share of J* alone; taking u = J*/rho instead is off by O(V F)
+  const double rho = 0.98, u[3] = {0.02, 0.0, -0.01}, F[3] = {0.01, 0.0, 0.006}, V = -0.03;
+  double f[Q], h[Q], g[Q];
+  forced_node(rho, u, F, f, h);
+  const double ub[3] = {u[0] + V, u[1], u[2]};
+  Lattice::equilibrium(rho, ub, g);
+  for (int sign = -1; sign <= 1; sign += 2) {
+    double out[5], unforced[5];
+    le_boost(f, sign, V, out, F);
+    le_boost(f, sign, V, unforced);
+    const Crossing cr = crossing(1, sign);
+    double worst = 0.0;
+    for (int a = 0; a < 5; ++a) {
+      EXPECT_NEAR(out[a], g[cr.q[a]] + h[cr.q[a]], 1e-16);
+      worst = std::max(worst, std::fabs(unforced[a] - out[a]));
+    }
+    EXPECT_GT(worst, 1e-6);    // the force matters at this size: the test can tell the two apart
+  }
+}
+
+TEST(LePack, TakesEachNodesForce)
+{
+  // le_pack boosts every node of the layer with the uniform force plus that node's own force
+  const int nx = 5, ny = 3, nz = 2;
+  Lattice L(nx, ny, nz);
+  const std::size_t n = L.nodes_with_halo();
+  std::vector<double> field(3 * n, 0.0);
+  Forcing fc;
+  fc.g[0] = 2e-3;
+  fc.g[2] = -1e-3;
+  for (int d = 0; d < 3; ++d) fc.field[d] = field.data() + d * n;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t id = L.idx(i, j, k);
+        field[id] = 1e-3 * (i + 2 * k);
+        field[2 * n + id] = -2e-3 * (i - k);
+        const double u[3] = {0.01 * i, 0.0, -0.005 * k};
+        const double F[3] = {fc.g[0] + field[id], 0.0, fc.g[2] + field[2 * n + id]};
+        double f[Q], h[Q];
+        forced_node(1.0 + 0.01 * j, u, F, f, h);
+        for (int q = 0; q < Q; ++q) L.f(q)[id] = f[q];
+      }
+  const double V = 0.04;
+  for (int side = 0; side <= 1; ++side) {
+    std::vector<double> out((std::size_t) nx * nz * 5);
+    le_pack(L, side, V, 0, nx, out.data(), &fc);
+    const int j = side ? ny - 1 : 0;
+    for (int k = 0; k < nz; ++k)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t id = L.idx(i, j, k);
+        double fn[Q], ref[5];
+        for (int q = 0; q < Q; ++q) fn[q] = L.f(q)[id];
+        const double F[3] = {fc.g[0] + field[id], 0.0, fc.g[2] + field[2 * n + id]};
+        le_boost(fn, side ? 1 : -1, V, ref, F);
+        for (int a = 0; a < 5; ++a) EXPECT_EQ(out[((std::size_t) k * nx + i) * 5 + a], ref[a]);
+      }
   }
 }
 

@@ -20,13 +20,15 @@ LeShift le_shift(double offset, int nx_global)
 namespace {
 // The boost with the crossing set fixed at compile time: the pack loop runs it for every node of
 // two boundary layers each step, so the generic loop over all 19 directions would dominate it.
+// F: the force of the sweep that made f (lattice units): the node's velocity is (J* - F/2)/rho,
+// as in every other use of the stored post-collision populations (Guo forcing).
 template <int SIGN, std::size_t... QS>
-inline void boost_t(const double *f, double V, double *out, std::index_sequence<QS...>)
+inline void boost_t(const double *f, const double F[3], double V, double *out, std::index_sequence<QS...>)
 {
   const double rho = (f[QS] + ...);
-  const double jx = ((c[QS][0] * f[QS]) + ...);
-  const double jy = ((c[QS][1] * f[QS]) + ...);
-  const double jz = ((c[QS][2] * f[QS]) + ...);
+  const double jx = ((c[QS][0] * f[QS]) + ...) - 0.5 * F[0];
+  const double jy = ((c[QS][1] * f[QS]) + ...) - 0.5 * F[1];
+  const double jz = ((c[QS][2] * f[QS]) + ...) - 0.5 * F[2];
   const double ux = jx / rho, uy = jy / rho, uz = jz / rho;
   constexpr Crossing cr = crossing(1, SIGN);
   double mass = 0.0, px = 0.0;
@@ -51,29 +53,36 @@ inline void boost_t(const double *f, double V, double *out, std::index_sequence<
 }
 }    // namespace
 
-void le_boost(const double f[Q], int sign, double V, double out[5])
+void le_boost(const double f[Q], int sign, double V, double out[5], const double *F)
 {
+  const double zero[3] = {0.0, 0.0, 0.0};
+  if (!F) F = zero;
   if (sign > 0)
-    boost_t<1>(f, V, out, std::make_index_sequence<Q>{});
+    boost_t<1>(f, F, V, out, std::make_index_sequence<Q>{});
   else
-    boost_t<-1>(f, V, out, std::make_index_sequence<Q>{});
+    boost_t<-1>(f, F, V, out, std::make_index_sequence<Q>{});
 }
 
-void le_pack(const Lattice &lat, int side, double V, int i0, int i1, double *out)
+void le_pack(const Lattice &lat, int side, double V, int i0, int i1, double *out, const Forcing *force)
 {
   const int j = side ? lat.ny() - 1 : 0;
   const double *fq[Q];
-  double fn[Q];
+  double fn[Q], F[3] = {0.0, 0.0, 0.0};
+  if (force)
+    for (int d = 0; d < 3; ++d) F[d] = force->g[d];
+  const bool field = force && (force->field[0] || force->field[1] || force->field[2]);
   std::size_t m = 0;
   for (int k = 0; k < lat.nz(); ++k) {
     const std::size_t row = lat.idx(0, j, k);
     for (int q = 0; q < Q; ++q) fq[q] = lat.f(q) + row;
     for (int i = i0; i < i1; ++i) {
       for (int q = 0; q < Q; ++q) fn[q] = fq[q][i];
+      if (field)
+        for (int d = 0; d < 3; ++d) F[d] = force->g[d] + (force->field[d] ? force->field[d][row + i] : 0.0);
       if (side)
-        boost_t<1>(fn, V, out + m, std::make_index_sequence<Q>{});
+        boost_t<1>(fn, F, V, out + m, std::make_index_sequence<Q>{});
       else
-        boost_t<-1>(fn, V, out + m, std::make_index_sequence<Q>{});
+        boost_t<-1>(fn, F, V, out + m, std::make_index_sequence<Q>{});
       m += 5;
     }
   }
@@ -114,7 +123,8 @@ void le_unpack(Lattice &lat, int side, const double *row, int nx_global, int gx0
   }
 }
 
-void exchange_periodic_le(Lattice &lat, double offset, double U, std::vector<double> &scratch)
+void exchange_periodic_le(Lattice &lat, double offset, double U, std::vector<double> &scratch,
+                          const Forcing *force)
 {
   const int nx = lat.nx(), nz = lat.nz();
   const std::size_t n = (std::size_t) nx * nz * 5;
@@ -123,8 +133,8 @@ void exchange_periodic_le(Lattice &lat, double offset, double U, std::vector<dou
   const LeShift sh = le_shift(offset, nx);
   lat.set_x_wrap(true);
   if (!lat.x_halo_current()) lat.periodic_self(0);
-  le_pack(lat, 1, -U, 0, nx, top);    // top layer seen from below moves with -U
-  le_pack(lat, 0, +U, 0, nx, bot);    // bottom layer seen from above moves with +U
+  le_pack(lat, 1, -U, 0, nx, top, force);    // top layer seen from below moves with -U
+  le_pack(lat, 0, +U, 0, nx, bot, force);    // bottom layer seen from above moves with +U
   le_unpack(lat, 0, top, nx, 0, sh);
   le_unpack(lat, 1, bot, nx, 0, sh);
   lat.periodic_self(2);

@@ -27,13 +27,16 @@ LeShift le_shift(double offset, int nx_global);
 // order of d3q19::crossing(1, sign)). The change is the difference of equilibria at the node's
 // density and velocity, plus an exchange between the c_x = +1 and c_x = -1 members so that the
 // x momentum carried over changes by exactly V times the mass carried over: the Lees-Edwards
-// conservation law then holds to round-off on the lattice.
-void le_boost(const double f[d3q19::Q], int sign, double V, double out[5]);
+// conservation law then holds to round-off on the lattice. The node's velocity is
+// (J* - F/2)/rho, F the force (lattice units) of the collision that made f; nullptr: no force.
+void le_boost(const double f[d3q19::Q], int sign, double V, double out[5], const double *F = nullptr);
 
 // Pack boosted crossing populations of a boundary layer, local x range [i0,i1), all z, in the
 // order [k][i][5]. side 1: top layer (j = ny-1), c_y = +1 (goes to the bottom image);
-// side 0: bottom layer (j = 0), c_y = -1 (goes to the top image).
-void le_pack(const Lattice &lat, int side, double V, int i0, int i1, double *out);
+// side 0: bottom layer (j = 0), c_y = -1 (goes to the top image). force: the forcing of the
+// sweep that made the stored populations (uniform and per-node force; omega unused), nullptr
+// for none.
+void le_pack(const Lattice &lat, int side, double V, int i0, int i1, double *out, const Forcing *force);
 
 // Fill a y halo from a global row of boosted populations, row[(k*Nx + gx)*5 + a], for the local
 // x range whose first node has global index gx0. side 0: bottom halo, side 1: top halo.
@@ -44,6 +47,8 @@ void le_unpack(Lattice &lat, int side, const double *row, int nx_global, int gx0
 int le_source_start(int side, int gx0, LeShift sh, int nx_global);
 
 // Single block holding the whole periodic domain: fill all halos, with a Lees-Edwards image in y.
-void exchange_periodic_le(Lattice &lat, double offset, double U, std::vector<double> &scratch);
+// force: as for le_pack.
+void exchange_periodic_le(Lattice &lat, double offset, double U, std::vector<double> &scratch,
+                          const Forcing *force = nullptr);
 
 }    // namespace bloodlb
