@@ -52,3 +52,9 @@ foreach(t ${MEMBRANE_TESTS})
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/membrane_${name})
   set_tests_properties(membrane.${name} PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 300)
 endforeach()
+
+# documentation: every LAMMPS example block of README.md and doc/*.rst runs
+add_test(NAME docs.examples
+         COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_examples.py --lmp $<TARGET_FILE:lmp>
+                 --rbc-mesh $<TARGET_FILE:rbc_mesh> --workdir ${CMAKE_CURRENT_BINARY_DIR}/docs_examples)
+set_tests_properties(docs.examples PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 600)
