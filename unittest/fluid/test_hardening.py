@@ -30,6 +30,11 @@ e0, e1 = thermo(ref)[0]["f_fl[5]"], thermo(out)[0]["f_fl[5]"]
 ck.check(len(e0) == 5 and (e0 == e1).all() and e0[-1] < e0[0],
          f"dt_before_run: kinetic energy equals that of a run at dt = 0.5 from the start ({e1[-1]:.6g})")
 
+# fix dt/reset changes dt during the run: the same error, from the fluid's reset_dt
+ck.error(a.lmp, a.workdir, HEADER + box(4, 8, 4) + "create_atoms 1 random 10 3 NULL\nvelocity all create 1.0 5\n"
+         "timestep 1.0\nfix nve all nve\n" + FIX + "fix dtr all dt/reset 1 NULL NULL 0.01 units box\nrun 5\n",
+         "dt_reset", "the timestep changed from")
+
 # fix deform: every step, and after the fluid
 ck.error(a.lmp, a.workdir, BOX + "fix d all deform 5 xy erate 1e-3 remap v\nrun 1\n", "deform_every_5",
          "fix d (deform) changes the box every 5 steps; the Lees-Edwards images move every step: use N = 1")
