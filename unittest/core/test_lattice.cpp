@@ -285,15 +285,20 @@ TEST(Kernel, VelocityOutputEqualsMomentsOfNewState)
         for (int q = 0; q < Q; ++q)
           for (std::size_t n = 0; n < V.L.nodes_with_halo(); ++n) pre[q * V.L.nodes_with_halo() + n] = V.L.f(q)[n];
         V.L.stream_collide(V.fc, &V.vo);
-        double worst_rel = 0.0, worst_guo = 0.0;
+        double worst_mass = 0.0, worst_mom = 0.0, worst_guo = 0.0;
         for (int k = 0; k < V.L.nz(); ++k)
           for (int j = 0; j < V.L.ny(); ++j)
             for (int i = 0; i < nx; ++i) {
               const std::size_t id = V.L.idx(i, j, k);
-              double F[3], ref[3], rho, J[3];
+              double F[3], ref[3];
               V.F(id, F);
               V.L.velocity_from_moments(id, F, V.vo.scale, ref);
-              V.L.moments(id, rho, J);
+              // the post-collision moments, summed here from the stored populations
+              double rho = 0.0, J[3] = {0.0, 0.0, 0.0};
+              for (int q = 0; q < Q; ++q) {
+                rho += V.L.f(q)[id];
+                for (int d = 0; d < 3; ++d) J[d] += c[q][d] * V.L.f(q)[id];
+              }
               // the pre-collision moments with Guo's half force give the same velocity
               double rp = 0.0, jp[3] = {0.0, 0.0, 0.0};
               for (int q = 0; q < Q; ++q) {
@@ -301,19 +306,22 @@ TEST(Kernel, VelocityOutputEqualsMomentsOfNewState)
                 rp += v;
                 for (int d = 0; d < 3; ++d) jp[d] += c[q][d] * v;
               }
+              // the collision conserves mass and adds exactly the force to the momentum
+              worst_mass = std::max(worst_mass, std::fabs(rho - rp));
               for (int d = 0; d < 3; ++d) {
                 const double got = V.u(d, i, j, k);
                 // bitwise: a restart (velocity from the stored populations) continues exactly
                 ASSERT_EQ(got, ref[d]) << "nx=" << nx << " mode=" << mode << " nt=" << nt << " node " << i
                                        << "," << j << "," << k << " c=" << d;
-                const double direct = (J[d] - 0.5 * F[d]) / rho * V.vo.scale;
-                worst_rel = std::max(worst_rel, std::fabs(got - direct) / std::fabs(direct));
+                worst_mom = std::max(worst_mom, std::fabs(J[d] - (jp[d] + F[d])));
                 // round-off of sums of O(1) populations: relative to the lattice speed c = 1
                 const double guo = (jp[d] + 0.5 * F[d]) / rp * V.vo.scale;
                 worst_guo = std::max(worst_guo, std::fabs(got - guo) / V.vo.scale);
               }
             }
-        EXPECT_LT(worst_rel, 1e-15) << "nx=" << nx << " mode=" << mode;
+        // round-off of sums of O(1) populations
+        EXPECT_LT(worst_mass, 1e-14) << "nx=" << nx << " mode=" << mode;
+        EXPECT_LT(worst_mom, 1e-14) << "nx=" << nx << " mode=" << mode;
         EXPECT_LT(worst_guo, 1e-15) << "nx=" << nx << " mode=" << mode;
         // every interior entry written, nothing beside it (the row padding stays NaN)
         for (int k = 0; k < V.L.nz(); ++k)
