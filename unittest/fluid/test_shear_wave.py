@@ -46,8 +46,46 @@ run {steps}
     print(f"tau={tau}: measured {slope:.8e}/step, dispersion formula {theory:.8e}, "
           f"leading order {lead:.8e}; relative difference {rel:.2e}")
     ck.check(rel < 1e-3, f"tau={tau}: decay rate within 0.1% of the lattice dispersion ({rel:.1e})")
-    # physical units: the rate per unit time is nu_phys k_phys^2 at leading order
-    nu_phys_measured = slope / dt / (k / dx) ** 2 / (1 + tau * (1 - tau) * k * k / 3)
-    ck.check(abs(nu_phys_measured - mu / rho) < 1e-3 * mu / rho,
-             f"tau={tau}: measured kinematic viscosity {nu_phys_measured:.6f} = mu/rho = {mu/rho}")
+
+
+# The mapping from physical units, checked on its own: runs given a round timestep and a
+# viscosity and density in units micro (mu in cP = pg/(um us), rho in g/cm^3 = pg/um^3), against
+# the decay rate worked out by hand from those numbers alone: nu = mu/rho, k = 2 pi/(L dx),
+# amplitude ~ exp(-nu k^2 t) with BGK's lattice factor, whose tau = 1/2 + 3 nu dt/dx^2 is again
+# computed here from mu, rho, dx and dt (not from the code's formula for dt above).
+for mu_p, rho_p, dt_p in ((1.2, 1.0, 0.02), (3.5, 1.05, 0.01)):
+    nu = mu_p / rho_p                      # um^2/us
+    k_phys = 2 * np.pi / (L * dx)          # 1/um
+    tau_hand = 0.5 + 3 * nu * dt_p / dx**2
+    kl2 = (k_phys * dx) ** 2
+    rate_hand = nu * k_phys**2 * (1 + tau_hand * (1 - tau_hand) * kl2 / 3)    # 1/us
+    steps = int(3.0 / (rate_hand * dt_p))
+    steps -= steps % every
+    tag = f"phys{mu_p}_{rho_p}"
+    run_lammps(a.lmp, a.workdir, f"""units micro
+atom_style atomic
+boundary p p p
+comm_modify cutoff 1.0
+region box block 0 {2*dx} 0 {L*dx} 0 {2*dx}
+create_box 1 box
+mass 1 1.0
+timestep {dt_p}
+fix fl all bloodlb/fluid dx {dx:.17g} viscosity {mu_p} density {rho_p} init wave 0.001 1 vtk {every} {tag}
+thermo 0
+run {steps}
+""", tag)
+    y = (np.arange(L) + 0.5) * dx
+    t, amp = [], []
+    for s_ in range(every, steps + 1, every):
+        d = read_vti(f"{a.workdir}/{tag}.{s_}.vti")
+        amp.append(2.0 / L * np.sum(d["velocity"][0, :, 0, 0] * np.sin(k_phys * y)))
+        t.append(s_ * dt_p)
+    t, amp = np.array(t), np.array(amp)
+    keep = t >= 3 * every * dt_p
+    rate = -np.polyfit(t[keep], np.log(amp[keep]), 1)[0]
+    rel = abs(rate / rate_hand - 1)
+    print(f"mu={mu_p} cP, rho={rho_p} g/cm^3, dt={dt_p} us (tau {tau_hand:.4f} by hand): measured "
+          f"{rate:.8e}/us, by hand {rate_hand:.8e}/us (nu k^2 alone {nu * k_phys**2:.8e})")
+    ck.check(rel < 1e-3, f"mu={mu_p}, rho={rho_p}, dt={dt_p}: decay rate in physical time within "
+             f"0.1% of nu k^2 from mu/rho by hand ({rel:.1e})")
 ck.finish()
