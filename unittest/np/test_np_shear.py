@@ -80,8 +80,13 @@ def check_raw_law(th, ck):
         ck.check(z.max() <= 4.0, f"{name}: end {got[-1]:.6g} vs exact {want[-1]:.6g}, "
                  f"max |z| = {z.max():.2f} (limit 4 sigma)")
     # the dispersion term must really be there (guards against a test that passes with gdot = 0)
+    # (the ratio of two variances of N samples each: relative sampling error sqrt(4/N), 4 sigma);
+    # with gdot = 0 the ratio would be 1, not 34
     ratio = th["c_msd[7]"][-1] / th["c_msd[8]"][-1]
-    print(f"raw <dx^2>/<dy^2> at the end = {ratio:.2f} (exact {1 + GDOT**2 * t[-1]**2 / 3:.2f})")
+    exact = 1 + GDOT**2 * t[-1]**2 / 3
+    ck.check(abs(ratio / exact - 1) <= 4 * np.sqrt(4 / n) and exact > 10,
+             f"raw <dx^2>/<dy^2> at the end = {ratio:.2f}, exact {exact:.2f} "
+             f"(limit {4 * np.sqrt(4 / n):.0%}): the shear dispersion is there")
 
 
 def check_nonaffine(dump, ck, label):

@@ -4,16 +4,21 @@ lattice's own self-mobility 1/(g eta dx), g measured at init (core/coupling).
 
 1. Stokes drag: one particle pulled by a constant force in a periodic cube (net force balanced by
    a uniform body force on the fluid) moves at F (1/(6 pi eta a) - 2.837/(6 pi eta L)), Hasimoto's
-   periodic Stokes mobility, within 1%; without the correction (friction_g none) it is faster by
-   the lattice's 1/(g eta dx), which the test also sees. This compares a dynamic LAMMPS run
-   against a static lattice Green's function computed by separate code.
+   periodic Stokes mobility, within 1%, at L = 16 (the size g is measured on) and at L = 24 and
+   32, where the periodic shift no longer cancels against the one in g by construction; the
+   shift from L = 16 to 24 and 32 on the same path is Hasimoto's within 3%. Without the correction (friction_g none) it
+   is faster by the lattice's 1/(g eta dx), which the test also sees.
 2. Momentum: the forces spread into the fluid sum to the applied force exactly, across ranks:
    with the balancing body force the fluid momentum stays zero to round-off on 2 ranks while the
    particle crosses rank boundaries.
 3. Decomposition: many forced particles in Lees-Edwards shear, crossing the sheared boundary,
    give the same trajectories on 1 rank and on 2 ranks split along y and along z.
-4. Free particles (no force) put nothing into the fluid: two-way and one-way trajectories are
-   identical, so their diffusivity is Stokes-Einstein (test_np_shear checks the one-way one)."""
+4. Pair mobility: a free particle 8 spacings from a pulled one is carried by its Stokeslet:
+   its velocity against the periodic Stokes flow of the spread force, computed here by FFT
+   (continuum Stokes operator (I - kk/k^2)/(eta k^2) on the periodic grid, the same trilinear
+   spreading and interpolation), for a neighbour along the force (Oseen factor 2) and across it
+   (factor 1); the bare Oseen tensor is printed beside it to show the periodic correction.
+"""
 import os
 import re
 import sys
@@ -55,15 +60,91 @@ run {steps}
 """
 
 
-def drag(lmp, w, L, procs="* * *", g="auto", np_=1):
+def drag(lmp, w, L, procs="* * *", g="auto", np_=1, steps=12000):
     name = f"drag{L}_{g}_{procs.replace(' ', '').replace('*', 'a')}"
-    out = run_lammps(lmp, w, drag_script(L, procs, g), name, np_=np_)
+    out = run_lammps(lmp, w, drag_script(L, procs, g, steps), name, np_=np_)
     th = thermo(out)[0]
-    half = len(th["Step"]) // 2
-    t = th["Step"][half:]
-    v = np.array([np.polyfit(t, th[c][half:], 1)[0] for c in ("v_dx", "v_dy", "v_dz")])
-    mob = v @ F / (F @ F)
-    return mob, th, out
+    return mobility_fit(th, steps), th, out
+
+
+def mobility_fit(th, upto):
+    """Mobility along F from the displacement's slope over the second half of steps 0..upto."""
+    keep = th["Step"] <= upto
+    t = th["Step"][keep]
+    half = len(t) // 2
+    v = np.array([np.polyfit(t[half:], th[c][keep][half:], 1)[0] for c in ("v_dx", "v_dy", "v_dz")])
+    return v @ F / (F @ F)
+
+
+def stokes_fft(L, src, dst):
+    """x velocity at dst of the periodic Stokes flow of a unit x force at src (eta = ETA, the
+    mean force removed), both through the trilinear stencil, on the L^3 grid of unit spacing
+    whose nodes sit at cell centres, (i + 1/2) dx, as the fluid's do."""
+    f = np.zeros((L, L, L))
+
+    def corners(p):
+        p = p - 0.5
+        lo = np.floor(p).astype(int)
+        w = p - lo
+        for di in (0, 1):
+            for dj in (0, 1):
+                for dk in (0, 1):
+                    yield ((lo[0] + di) % L, (lo[1] + dj) % L, (lo[2] + dk) % L), \
+                        (w[0] if di else 1 - w[0]) * (w[1] if dj else 1 - w[1]) * (w[2] if dk else 1 - w[2])
+    for idx, wt in corners(np.asarray(src)):
+        f[idx] += wt
+    k = 2 * np.pi * np.fft.fftfreq(L)
+    kx, ky, kz = np.meshgrid(k, k, k, indexing="ij")
+    k2 = kx**2 + ky**2 + kz**2
+    k2[0, 0, 0] = 1.0
+    G = (1 - kx * kx / k2) / (ETA * k2)
+    G[0, 0, 0] = 0.0    # the mean force is balanced by the uniform body force
+    ux = np.real(np.fft.ifftn(G * np.fft.fftn(f)))
+    return sum(wt * ux[idx] for idx, wt in corners(np.asarray(dst)))
+
+
+def pair_mobility(lmp, w, ck):
+    L, Fx, steps = 32, 2e-5, 1500
+    xa = np.array([8.37, 8.21, 8.13])
+    others = {"along": xa + [8.0, 0, 0], "across": xa + [0, 8.0, 0]}
+    V = float(L) ** 3
+    atoms = "".join(f"create_atoms 1 single {p[0]!r} {p[1]!r} {p[2]!r}\n" for p in [xa] + list(others.values()))
+    names = [f"{c}{n}" for n in (1, 2, 3) for c in ("x", "y", "z", "vx")]
+    variables = "".join(f"variable {v} equal {v[:-1]}[{v[-1]}]\n" for v in names)
+    out = run_lammps(lmp, w, f"""units lj
+atom_style atomic
+boundary p p p
+atom_modify map array
+region box block 0 {L} 0 {L} 0 {L}
+create_box 1 box
+{atoms}mass 1 1.0
+group pulled id 1
+timestep 1.0
+comm_modify cutoff 1.0
+fix fl all bloodlb/fluid dx 1.0 tau {TAU} density 1.0 force {-Fx / V!r} 0 0
+fix np all bloodlb/np fluid fl temp 1e-300 seed 1 radius {A} coupling two-way
+fix push pulled addforce {Fx!r} 0.0 0.0
+{variables}thermo_style custom step {" ".join("v_" + v for v in names)}
+thermo_modify format float %.15g
+thermo {steps}
+run {steps}
+""", "pair")
+    th = thermo(out)[0]
+    pa = np.array([th[f"v_{c}1"][-1] for c in "xyz"])
+    for n, (name, _) in enumerate(others.items(), start=2):
+        pb = np.array([th[f"v_{c}{n}"][-1] for c in "xyz"])
+        got = th[f"v_vx{n}"][-1] / Fx
+        want = stokes_fft(L, pa, pb)
+        r = pb - pa
+        rn = np.linalg.norm(r)
+        oseen = (1 + (r[0] / rn) ** 2) / (8 * np.pi * ETA * rn)
+        print(f"pair {name}: r = {rn:.4f}, mobility {got:.6e}, periodic Stokes (FFT) {want:.6e}, "
+              f"bare Oseen {oseen:.6e}")
+        # on the scale of the Stokeslet at r: the lattice differs from the continuum there by
+        # O(dx^2/r^2); across the force the periodic images cancel 92% of the bare Oseen value
+        ck.check(abs(got - want) <= 0.01 / (8 * np.pi * ETA * rn), f"pair {name}: the free particle's "
+                 f"velocity per unit force {got:.6e} vs periodic Stokes {want:.6e}, difference "
+                 f"{(got - want) * 8 * np.pi * ETA * rn:.2%} of 1/(8 pi eta r) (limit 1%)")
 
 
 def main():
@@ -78,6 +159,21 @@ def main():
     ck.check(bool(m), f"g measured at init: {g:.6g}, reported in the log")
     ck.check(abs(mob / want - 1) <= 0.01,
              f"drag L={L}: mobility {mob:.6f}, Hasimoto {want:.6f}, ratio {mob / want:.5f} (limit 1%)")
+    # Larger boxes, over the first 4000 steps of the same path (same start, same force): the
+    # lattice part of the mobility depends on where the particle is in its cell, and 2000 steps
+    # (4 cells) do not average it out (1% between 500-step windows), but the same path samples
+    # the same positions in every box. So the shift from the L = 16 run's first 4000 steps is
+    # Hasimoto's, and the L = 16 long-run mobility plus that shift is Hasimoto's mobility.
+    mob16s = mobility_fit(th, 4000)
+    for LL in (24, 32):
+        mobL = mobility_fit(drag(a.lmp, w, LL, steps=4000)[1], 4000)
+        shift = 2.837297 / (6 * np.pi * ETA) * (1 / L - 1 / LL)
+        ck.check(abs((mobL - mob16s) / shift - 1) <= 0.03, f"drag L={LL} - L={L} on the same path: "
+                 f"{mobL - mob16s:.6f}, Hasimoto's shift {shift:.6f} (limit 3%)")
+        wantL = 1 / (6 * np.pi * ETA * A) - 2.837297 / (6 * np.pi * ETA * LL)
+        corr = mob + mobL - mob16s
+        ck.check(abs(corr / wantL - 1) <= 0.01, f"drag L={LL}: mobility {corr:.6f} (path-averaged), "
+                 f"Hasimoto {wantL:.6f}, ratio {corr / wantL:.5f} (limit 1%)")
     mob0, _, _ = drag(a.lmp, w, L, g="none")
     excess = mob0 - mob
     ck.check(abs(excess * g * ETA - 1) <= 0.02,
@@ -135,11 +231,7 @@ run 3000
     run_lammps(a.lmp, w, shear_script("1 1 1", "one-way"), "shear_oneway")
     d = np.abs(final_positions("dump.shear") - ref).max()
     ck.check(d >= 1e-6, f"forced particles: two-way vs one-way differ by {d:.3e} (the fluid responds)")
-    run_lammps(a.lmp, w, shear_script("1 1 1", "two-way", force=False), "free_twoway")
-    X2 = final_positions("dump.shear")
-    run_lammps(a.lmp, w, shear_script("1 1 1", "one-way", force=False), "free_oneway")
-    d = np.abs(final_positions("dump.shear") - X2).max()
-    ck.check(d <= 1e-12, f"free particles: two-way vs one-way differ by {d:.3e}")
+    pair_mobility(a.lmp, w, ck)
     ck.finish()
 
 
