@@ -10,14 +10,17 @@ gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
 
 # Debian's python3 (with python3-numpy), not whatever python3 comes first on PATH
 set(BLOODLB_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with numpy for the test drivers")
+# The drivers' helpers are python/bloodlb.py (launcher with the MPI environment, output readers,
+# Checks), with tools/ behind it; PY_ENV is every python test's environment.
 set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+set(PY_ENV "${MPI_ENV};PYTHONPATH=${PROJECT_SOURCE_DIR}/python")
 file(GLOB FLUID_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fluid/test_*.py)
 foreach(t ${FLUID_TESTS})
   get_filename_component(name ${t} NAME_WE)
   string(REPLACE "test_" "" name ${name})
   add_test(NAME fluid.${name}
            COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --workdir ${CMAKE_CURRENT_BINARY_DIR}/fluid_${name})
-  set_tests_properties(fluid.${name} PROPERTIES ENVIRONMENT "${MPI_ENV};PYTHONPATH=${PROJECT_SOURCE_DIR}/tools")
+  set_tests_properties(fluid.${name} PROPERTIES ENVIRONMENT "${PY_ENV}")
 endforeach()
 add_subdirectory(force-styles)
 
@@ -28,7 +31,7 @@ foreach(t ${NP_TESTS})
   string(REPLACE "test_" "" name ${name})
   add_test(NAME np.${name}
            COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --workdir ${CMAKE_CURRENT_BINARY_DIR}/np_${name})
-  set_tests_properties(np.${name} PROPERTIES ENVIRONMENT "${MPI_ENV};PYTHONPATH=${PROJECT_SOURCE_DIR}/tools")
+  set_tests_properties(np.${name} PROPERTIES ENVIRONMENT "${PY_ENV}")
 endforeach()
 
 # tools: python NP-correlation tool against the C++ library (through np_correlation_cli)
@@ -40,6 +43,7 @@ add_test(NAME tools.np_correlation
 add_test(NAME tools.rbc_mesh_cli
          COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_rbc_mesh_cli.py
                  --tool $<TARGET_FILE:rbc_mesh> --workdir ${CMAKE_CURRENT_BINARY_DIR}/tools_rbc_mesh)
+set_tests_properties(tools.np_correlation tools.rbc_mesh_cli PROPERTIES ENVIRONMENT "${PY_ENV}")
 
 # membrane styles (bond wlc/pow, angle bloodlb/area, dihedral bloodlb/bending, fix bloodlb/cell,
 # atom_style bloodlb/membrane): each driver builds its cell with the mesh tool at test time
@@ -50,5 +54,5 @@ foreach(t ${MEMBRANE_TESTS})
   add_test(NAME membrane.${name}
            COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/membrane_${name})
-  set_tests_properties(membrane.${name} PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 300)
+  set_tests_properties(membrane.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 300)
 endforeach()

@@ -84,7 +84,7 @@ endforeach()
 add_test(NAME force_style.single_x0
          COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_single_x0.py --lmp $<TARGET_FILE:lmp>
                  --inputs ${FS_INPUT_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/single_x0)
-set_tests_properties(force_style.single_x0 PROPERTIES ENVIRONMENT "${FS_ENV}" TIMEOUT 120)
+set_tests_properties(force_style.single_x0 PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 120)
 
 # 4. The membrane YAML references against the doc pages' formulas, evaluated with numpy (the
 #    references are written by the code itself; this is the independent check of their numbers)

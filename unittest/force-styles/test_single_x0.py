@@ -10,8 +10,9 @@ the bond partners through closest_image / minimum_image)."""
 import argparse
 import os
 import re
-import subprocess
 import sys
+
+from bloodlb import run_lammps
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--lmp", required=True)
@@ -40,17 +41,11 @@ thermo_modify format float %.17g norm no
 thermo 5
 run 10
 """
-with open(os.path.join(args.workdir, "in.single"), "w") as f:
-    f.write(script)
-out = subprocess.run([args.lmp, "-in", "in.single", "-log", "log.single", "-echo", "none"],
-                     cwd=args.workdir, capture_output=True, text=True)
-if out.returncode != 0:
-    print(out.stdout[-3000:], out.stderr[-3000:])
-    sys.exit("lmp failed")
-rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", out.stdout, re.M)
+out = run_lammps(args.lmp, args.workdir, script, "single")
+rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", out, re.M)
 rows = [r for r in rows if r[0] in ("0", "5", "10")]
 if len(rows) != 3:
-    print(out.stdout[-3000:])
+    print(out[-3000:])
     sys.exit("expected thermo rows at steps 0, 5, 10")
 worst = 0.0
 for step, eb, ea, sb, sa in rows:

@@ -1,15 +1,13 @@
 """Shared helpers for the membrane-style test drivers (bond wlc/pow, angle bloodlb/area,
 dihedral bloodlb/bending, fix bloodlb/cell, atom_style bloodlb/membrane): build an RBC mesh
 with the mesh tool, write the LAMMPS input for one cell, run LAMMPS, read its output."""
-import argparse
 import os
 import subprocess
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
-from lbtest import Checks, run_lammps, thermo  # noqa: E402,F401
+import bloodlb
+from bloodlb import Checks, run_lammps, thermo  # noqa: F401  (the drivers take them from here)
 
 # Healthy cell in units micro (potentials/rbc_healthy.micro has the sources)
 HEALTHY = dict(mu0=6.3e-3, temp=310.0, x0=0.4545, m=2.0, kd=6.3e-3, kc=2.4e-4,
@@ -17,14 +15,7 @@ HEALTHY = dict(mu0=6.3e-3, temp=310.0, x0=0.4545, m=2.0, kd=6.3e-3, kc=2.4e-4,
 
 
 def parse_args():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--lmp", required=True)
-    ap.add_argument("--rbc-mesh", required=True, help="the mesh tool (build/rbc_mesh)")
-    ap.add_argument("--workdir", required=True)
-    a = ap.parse_args()
-    a.lmp, a.rbc_mesh, a.workdir = (os.path.abspath(v) for v in (a.lmp, a.rbc_mesh, a.workdir))
-    os.makedirs(a.workdir, exist_ok=True)
-    return a
+    return bloodlb.parse_args(("--rbc-mesh", "the mesh tool (build/rbc_mesh)"))
 
 
 def make_mesh(a, n=4, name="rbc"):
@@ -92,15 +83,8 @@ atom_modify sort 0 0.0
     return s
 
 
-def read_dump(path):
-    """A LAMMPS text dump (one snapshot) as a dict of numpy columns sorted by id."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    i = next(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    cols = lines[i].split()[2:]
-    data = np.array([[float(v) for v in l.split()] for l in lines[i + 1:] if l.strip()])
-    data = data[np.argsort(data[:, cols.index("id")])]
-    return {c: data[:, k] for k, c in enumerate(cols)}
+# (single-snapshot dumps here: the last snapshot is the only one)
+read_dump = bloodlb.dump_columns
 
 
 def energies(output, key="E="):

@@ -2,15 +2,13 @@
 paper's parameters in units micro, membrane meshes (the RBC mesh tool next to the lmp binary, a
 flat patch), the exact distance of points to a triangle mesh and the winding-number test for a
 point inside a closed mesh."""
-import argparse
 import os
 import subprocess
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
-from lbtest import Checks, run_lammps, thermo  # noqa: E402,F401
+import bloodlb
+from bloodlb import Checks, run_lammps, thermo  # noqa: F401  (the drivers take them from here)
 
 # units micro (pg, um, us): kB T at 310 K, the paper's D_e = 1e7 kB T, r0 = a1 + 10 nm
 KB = 1.3806504e-8
@@ -46,13 +44,9 @@ timestep {DT!r}
 
 
 def parse_args():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--lmp", required=True)
-    ap.add_argument("--workdir", required=True)
-    a = ap.parse_args()
-    a.lmp, a.workdir = os.path.abspath(a.lmp), os.path.abspath(a.workdir)
+    """--lmp, --workdir; the mesh tool is the rbc_mesh next to lmp."""
+    a = bloodlb.parse_args()
     a.rbc_mesh = os.path.join(os.path.dirname(a.lmp), "rbc_mesh")
-    os.makedirs(a.workdir, exist_ok=True)
     return a
 
 
@@ -153,12 +147,4 @@ def winding_number(P, X, T):
     return (2.0 * np.arctan2(num, den)).sum(axis=1) / (4.0 * np.pi)
 
 
-def read_dump(path):
-    """A LAMMPS text dump (last snapshot) as a dict of numpy columns sorted by id."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    i = max(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    cols = lines[i].split()[2:]
-    data = np.array([[float(v) for v in l.split()] for l in lines[i + 1:] if l.strip()])
-    data = data[np.argsort(data[:, cols.index("id")])]
-    return {c: data[:, k] for k, c in enumerate(cols)}
+read_dump = bloodlb.dump_columns    # the last snapshot

@@ -10,15 +10,10 @@ so a particle whose image across the sheared boundary is not unwrapped continuou
 affine integral taken with the wrong y, shows up at once. Then: the same trajectories on 1 and 2
 ranks (the noise is keyed by atom ID and step, not by rank), and across a restart mid-run."""
 import os
-import sys
 
 import numpy as np
-
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from lbtest import Checks, parse_args, run_lammps, thermo, write_atoms_data  # noqa: E402
-from msd_diffusion import covariance, diffusion, read_dump  # noqa: E402
+from bloodlb import Checks, parse_args, read_dump, run_lammps, thermo, write_atoms_data
+from msd_diffusion import covariance, diffusion
 
 N_NP, L, GDOT, MU, A, T = 5000, 8, 1.0e-3, 1.0 / 6.0, 0.5, 1.0e-4
 STEPS, EVERY = 10000, 250

@@ -21,12 +21,9 @@ lattice's own self-mobility 1/(g eta dx), g measured at init (core/coupling).
 """
 import os
 import re
-import sys
 
 import numpy as np
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
-from lbtest import Checks, parse_args, run_lammps, thermo, write_atoms_data  # noqa: E402
+from bloodlb import HASIMOTO, Checks, parse_args, run_lammps, thermo, write_atoms_data
 
 TAU, A = 1.0, 0.3
 ETA = (TAU - 0.5) / 3.0
@@ -152,7 +149,7 @@ def main():
     w = a.workdir
     ck = Checks()
     L = 16
-    want = 1 / (6 * np.pi * ETA * A) - 2.837297 / (6 * np.pi * ETA * L)
+    want = 1 / (6 * np.pi * ETA * A) - HASIMOTO / (6 * np.pi * ETA * L)
     mob, th, out = drag(a.lmp, w, L)
     g = th["f_np"][-1]
     m = re.search(r"g = ([0-9.]+) measured for tau", out)
@@ -167,10 +164,10 @@ def main():
     mob16s = mobility_fit(th, 4000)
     for LL in (24, 32):
         mobL = mobility_fit(drag(a.lmp, w, LL, steps=4000)[1], 4000)
-        shift = 2.837297 / (6 * np.pi * ETA) * (1 / L - 1 / LL)
+        shift = HASIMOTO / (6 * np.pi * ETA) * (1 / L - 1 / LL)
         ck.check(abs((mobL - mob16s) / shift - 1) <= 0.03, f"drag L={LL} - L={L} on the same path: "
                  f"{mobL - mob16s:.6f}, Hasimoto's shift {shift:.6f} (limit 3%)")
-        wantL = 1 / (6 * np.pi * ETA * A) - 2.837297 / (6 * np.pi * ETA * LL)
+        wantL = 1 / (6 * np.pi * ETA * A) - HASIMOTO / (6 * np.pi * ETA * LL)
         corr = mob + mobL - mob16s
         ck.check(abs(corr / wantL - 1) <= 0.01, f"drag L={LL}: mobility {corr:.6f} (path-averaged), "
                  f"Hasimoto {wantL:.6f}, ratio {corr / wantL:.5f} (limit 1%)")
