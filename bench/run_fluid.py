@@ -28,6 +28,8 @@ import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "python"))
+import bloodlb  # noqa: E402  (the MPI environment, shared with the tests and examples)
 BYTES_PER_NODE_UPDATE = 19 * 8 * 2
 DEFAULT_CASES = ["64x64x64_np1", "64x64x64_np2", "128x128x80_np1", "128x128x80_np2"]
 
@@ -108,12 +110,7 @@ def steps_for(work, nodes, lo, hi):
 
 
 def mpi_env():
-    env = dict(os.environ)
-    # Open MPI refuses to run as root without these (harmless otherwise).
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    env.setdefault("OMP_NUM_THREADS", "1")
-    return env
+    return bloodlb.mpi_env(oversubscribe=False, OMP_NUM_THREADS="1")
 
 
 def run_mpi(args, ranks, cmd, log_path, cwd):

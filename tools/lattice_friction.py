@@ -18,13 +18,13 @@ and prints g for each and their mean.
 """
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
-HASIMOTO = 2.837297
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from bloodlb import HASIMOTO, read_dump, run_lammps  # noqa: E402
 
 
 def run(lmp, L, tau, steps, workdir, np_=1):
@@ -49,23 +49,12 @@ dump_modify d format float %.16g
 thermo {steps // 4}
 run {steps}
 """
-    inp = os.path.join(workdir, f"in.drag{L}")
-    with open(inp, "w") as f:
-        f.write(script)
-    cmd = [lmp, "-in", inp, "-log", os.path.join(workdir, f"log.drag{L}"), "-echo", "none"]
-    if np_ > 1:
-        cmd = ["mpirun", "-np", str(np_)] + cmd
-    p = subprocess.run(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if p.returncode != 0:
-        sys.exit(p.stdout[-3000:])
-    rows = []
-    with open(os.path.join(workdir, "dump.drag")) as f:
-        lines = f.read().splitlines()
-    for i, line in enumerate(lines):
-        if line.startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            rows.append([step] + [float(v) for v in lines[i + 9].split()[1:4]])
-    rows = np.array(rows)
+    try:
+        run_lammps(lmp, workdir, script, f"drag{L}", np_=np_)
+    except RuntimeError as e:
+        sys.exit(str(e))
+    steps_, X = read_dump(os.path.join(workdir, "dump.drag"))
+    rows = np.column_stack([steps_, X[:, 0, :]])
     second = rows[len(rows) // 2:]   # after the box-scale flow has developed (L^2/nu steps)
     v = np.array([np.polyfit(second[:, 0], second[:, 1 + d], 1)[0] for d in range(3)])
     Fn = np.linalg.norm(F)

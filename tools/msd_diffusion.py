@@ -12,30 +12,15 @@ The uncertainty is the spread of D_ij over independent blocks of the trajectory 
 --window gives the fitted lags as fractions of the largest lag (default: 0.3 to 1.0 of a quarter
 of the run). With --db the tensor is also printed as D_ij / D_B."""
 import argparse
+import os
 import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from bloodlb import read_dump  # noqa: E402,F401  (steps and id-ordered columns of every frame)
+
 PAIRS = [("xx", 0, 0), ("yy", 1, 1), ("zz", 2, 2), ("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)]
-
-
-def read_dump(path):
-    """Return steps (T,) and displacements (T, N, 3) ordered by atom id."""
-    steps, frames = [], []
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                break
-            if line.startswith("ITEM: TIMESTEP"):
-                steps.append(int(f.readline()))
-            elif line.startswith("ITEM: NUMBER OF ATOMS"):
-                n = int(f.readline())
-            elif line.startswith("ITEM: ATOMS"):
-                rows = np.array([f.readline().split() for _ in range(n)], dtype=float)
-                rows = rows[np.argsort(rows[:, 0])]
-                frames.append(rows[:, 1:4])
-    return np.array(steps), np.array(frames)
 
 
 def covariance(X, lags):

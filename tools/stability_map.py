@@ -10,10 +10,13 @@ import argparse
 import concurrent.futures as cf
 import csv
 import os
-import subprocess
+import sys
 import tempfile
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from bloodlb import lammps_cmd, launch  # noqa: E402
 
 TAUS = [0.5002, 0.5005, 0.501, 0.502, 0.505, 0.51, 0.52, 0.55, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0, 5.0]
 ULAT = [0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.6, 0.8]
@@ -38,8 +41,7 @@ run {STEPS}
     path = os.path.join(workdir, f"in.t{tau}_U{U}")
     with open(path, "w") as f:
         f.write(script)
-    p = subprocess.run([lmp, "-in", path, "-log", "none", "-echo", "none"], stdout=subprocess.PIPE,
-                       stderr=subprocess.STDOUT, text=True, timeout=600)
+    p = launch(lammps_cmd(lmp, ["-in", path, "-log", "none", "-echo", "none"]), timeout=600)
     out = p.stdout
     if "density became NaN or non-positive" in out:
         step = int(out.split("non-positive at step ")[1].split(",")[0])
@@ -57,8 +59,6 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--csv", default=None)
     a = ap.parse_args()
-    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     results = {}
     with tempfile.TemporaryDirectory() as wd, cf.ThreadPoolExecutor(max_workers=2) as ex:
         futs = {ex.submit(run, a.lmp, t, U, wd): (t, U) for t in TAUS for U in ULAT}

@@ -5,14 +5,14 @@ The start-up from rest follows u(y,t) = U (y/L - 1/2) + sum_n U/(n pi) sin(2 pi 
 exp(-4 pi^2 n^2 nu t/L^2) (Wagner & Pagonabarraga 2002); by the end it is the linear profile."""
 import argparse
 import os
-import subprocess
 import sys
 
 import numpy as np
 
 here = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(here, "..", "..", "tools"))
-from vti import read_vti  # noqa: E402
+sys.path.insert(0, os.path.join(here, "..", "..", "python"))
+from bloodlb import run_input  # noqa: E402
+from vti import read_vti  # noqa: E402  (tools/, found through bloodlb)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--lmp", default=os.path.join(here, "..", "..", "build", "lmp"))
@@ -20,11 +20,8 @@ ap.add_argument("--np", type=int, default=1)
 a = ap.parse_args()
 out = os.path.join(here, "out")
 os.makedirs(out, exist_ok=True)
-cmd = [a.lmp, "-in", os.path.join(here, "in.couette"), "-log", os.path.join(out, "log.lammps")]
-if a.np > 1:
-    cmd = ["mpirun", "-np", str(a.np)] + cmd
-print("running:", " ".join(cmd), flush=True)
-subprocess.run(cmd, cwd=out, check=True, stdout=subprocess.DEVNULL)
+run_input(a.lmp, os.path.join(here, "in.couette"), out, log=os.path.join(out, "log.lammps"), np_=a.np,
+          echo=None, show=True)
 
 mu, rho = 1.2, 1.0
 nu = mu / rho

@@ -11,15 +11,15 @@ import argparse
 import csv
 import datetime
 import os
-import subprocess
 import sys
 
 import numpy as np
 
 here = os.path.dirname(os.path.abspath(__file__))
 top = os.path.join(here, "..", "..")
-sys.path.insert(0, os.path.join(top, "tools"))
-from msd_diffusion import diffusion, read_dump  # noqa: E402
+sys.path.insert(0, os.path.join(top, "python"))
+from bloodlb import read_dump, run_input  # noqa: E402
+from msd_diffusion import diffusion  # noqa: E402  (tools/, found through bloodlb)
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--lmp", default=os.path.join(top, "build", "lmp"))
@@ -33,11 +33,7 @@ if a.reference:
     png = os.path.join(top, "doc", "img", "np_shear.png")
 else:
     log, png = os.path.join(out, "log.lammps"), os.path.join(out, "np_shear.png")
-cmd = [a.lmp, "-in", os.path.join(here, "in.np_shear"), "-log", log]
-if a.np > 1:
-    cmd = ["mpirun", "-np", str(a.np)] + cmd
-print("running:", " ".join(cmd), flush=True)
-subprocess.run(cmd, cwd=out, check=True, stdout=subprocess.DEVNULL)
+run_input(a.lmp, os.path.join(here, "in.np_shear"), out, log=log, np_=a.np, echo=None, show=True)
 
 # thermo block of the log
 rows, cols = [], None

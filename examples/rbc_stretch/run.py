@@ -33,6 +33,9 @@ import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+from bloodlb import run_input  # noqa: E402
+
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.normpath(os.path.join(here, "..", ".."))
 # the experimental data travel with the example (copied from the reference set, source in its header)
@@ -73,24 +76,13 @@ def suffix(kind, nv=613):
 def run(a, mol, tag, forces=None, extra=(), np_=1, inp="in.rbc_stretch", log=True):
     """Run in.rbc_stretch on `mol` in this directory; returns (rows, wall seconds, log path)."""
     log = os.path.join(here, log_name(tag, np_)) if log else "none"
-    cmd = [a.lmp, "-in", inp, "-log", log, "-var", "mol", mol]
-    if forces is not None:
-        cmd += ["-var", "F"] + [str(f) for f in forces]
-    for k, v in extra:
-        cmd += ["-var", k, str(v)]
-    if np_ > 1:
-        cmd = ["mpirun", "-np", str(np_)] + cmd
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
-    print("running:", " ".join(cmd), flush=True)
+    variables = [("mol", mol)] + ([("F",) + tuple(forces)] if forces is not None else []) + list(extra)
     t0 = time.time()
-    p = subprocess.run(cmd, cwd=here, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                       env=env)
-    wall = time.time() - t0
-    if p.returncode != 0:
-        sys.stdout.write(p.stdout[-3000:])
-        sys.exit(f"LAMMPS failed ({p.returncode})")
-    return parse(p.stdout), wall, log
+    try:
+        out = run_input(a.lmp, inp, here, log=log, np_=np_, variables=variables, echo=None, show=True)
+    except RuntimeError as e:
+        sys.exit(str(e))
+    return parse(out), time.time() - t0, log
 
 
 def parse(out):
