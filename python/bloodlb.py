@@ -51,8 +51,10 @@ def mpi_env(oversubscribe=True, **defaults):
 
 
 def lammps_cmd(lmp, args, np_=1, mpirun="mpirun", mpi_args=("--oversubscribe",)):
-    """The command line for `lmp args...` on np_ ranks (mpirun only for more than one)."""
-    cmd = [str(lmp)] + [str(v) for v in args]
+    """The command line for `lmp args...` on np_ ranks (mpirun only for more than one). A path
+    to lmp is made absolute, since the run may start in another folder."""
+    lmp = str(lmp)
+    cmd = [os.path.abspath(lmp) if os.sep in lmp else lmp] + [str(v) for v in args]
     if np_ > 1:
         cmd = [mpirun, "-np", str(np_)] + list(mpi_args) + cmd
     return cmd
