@@ -86,7 +86,8 @@ add_test(NAME force_style.single_x0
                  --inputs ${FS_INPUT_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/single_x0)
 set_tests_properties(force_style.single_x0 PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 120)
 
-# 4. The membrane YAML references against the doc pages' formulas, evaluated with numpy (the
-#    references are written by the code itself; this is the independent check of their numbers)
+# 4. Our YAML references against the doc pages' formulas, evaluated with numpy (the references
+#    are written by the code itself; this is the independent check of their numbers)
 add_test(NAME force_style.formulas
-         COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_formulas.py --tests ${BLOODLB_FS_TESTS})
+         COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_formulas.py --tests ${BLOODLB_FS_TESTS}
+                 --inputs ${FS_INPUT_DIR})

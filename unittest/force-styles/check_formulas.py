@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
-"""The membrane YAML references (tests/*.yaml on data.membrane) against the formulas of the doc
-pages, evaluated here with numpy and nothing of the package: the YAML numbers were written by the
-drivers from the code itself, so they guard against change, while this checks they are right.
+"""Our six YAML references (tests/*.yaml: x0 references on data.membrane; fixed l0, A0, theta0
+on LAMMPS's data.fourmol, units real) against the formulas of the doc pages, evaluated here with
+numpy and nothing of the package: the YAML numbers were written by the drivers from the code
+itself, so they guard against change, while this checks they are right.
 
 - bond wlc/pow (doc/bond_wlc_pow.rst): U = kBT lmax/(4p) (3x^2 - 2x^3)/(1-x) + kp/((m-1) l^(m-1)),
   x = l/lmax, lmax_i = l0_i/x0, p from the closed form of the mu0 mapping with the type's mean
-  rest length, kp_i = (kBT/p) l0_i^m [1/(4(1-x0)^2) - 1/4 + x0]; l0_i = |x0_j - x0_i|.
-- angle bloodlb/area (doc/angle_bloodlb_area.rst): U = kd (A - A0)^2 / (2 A0), A0 from x0.
+  rest length, kp_i = (kBT/p) l0_i^m [1/(4(1-x0)^2) - 1/4 + x0]; l0_i = |x0_j - x0_i| or l0.
+- angle bloodlb/area (doc/angle_bloodlb_area.rst): U = kd (A - A0)^2 / (2 A0), A0 from x0 or A0.
 - dihedral bloodlb/bending (doc/dihedral_bloodlb_bending.rst): U = kb [1 - cos(theta - theta0)],
   kb = 2 kc/sqrt(3), theta the signed angle between the outward normals of (i,j,k) and (k,j,l),
-  > 0 where convex, theta0 the same angle of x0.
+  > 0 where convex, theta0 the same angle of x0, or theta0 (the sign convention matters there).
 
 Energies against init_energy; forces as central differences of the numpy energy against
 init_forces; the virial sum_i x_i F_i (unwrapped x, each term's forces summing to zero) against
@@ -23,6 +24,7 @@ import yaml
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--tests", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "tests"))
+ap.add_argument("--inputs", required=True, help="the drivers' input folder (data.membrane, LAMMPS's data.fourmol)")
 args = ap.parse_args()
 
 
@@ -49,8 +51,9 @@ def read_data(path):
     L = np.array([box[c][1] - box[c][0] for c in "xyz"])
     atoms = sorted(sections["Atoms"], key=lambda r: int(r[0]))
     x = np.array([[float(v) for v in r[4:7]] for r in atoms])
-    x0 = np.array([[float(v) for v in r[7:10]] for r in atoms])
-    img = np.array([[int(v) for v in r[10:13]] for r in atoms])
+    membrane = len(atoms[0]) == 13    # bloodlb/membrane: x0 between x and the image flags
+    x0 = np.array([[float(v) for v in r[7:10]] for r in atoms]) if membrane else None
+    img = np.array([[int(v) for v in r[-3:]] for r in atoms])
     topo = {k: np.array([[int(v) for v in r[1:]] for r in sections[k]]) for k in ("Bonds", "Angles", "Dihedrals")}
     for k in topo:
         topo[k][:, 1:] -= 1    # atom indices from 0
@@ -72,9 +75,10 @@ def bond_energy(x, x0, bonds, cf):
     E = 0.0
     for t, c in cf.items():
         sel = bonds[bonds[:, 0] == t]
-        l0 = np.linalg.norm(x0[sel[:, 2]] - x0[sel[:, 1]], axis=1)
         l = np.linalg.norm(x[sel[:, 2]] - x[sel[:, 1]], axis=1)
-        kT, x0r, m, mu0 = c["kBT"], c["x0"], c["m"], c["mu0"]
+        l0 = np.full(len(l), c["l0"]) if "l0" in c else np.linalg.norm(x0[sel[:, 2]] - x0[sel[:, 1]], axis=1)
+        kT = c["kBT"] if "kBT" in c else BOLTZ * c["temp"]
+        x0r, m, mu0 = c["x0"], c["m"], c["mu0"]
         A = x0r / (2 * (1 - x0r) ** 3) - 1 / (4 * (1 - x0r) ** 2) + 0.25
         B = 1 / (4 * (1 - x0r) ** 2) - 0.25 + x0r
         # mu0 = sqrt3 kBT/(4 p lbar0) [A + (m+1) B], since lmax x0 = lbar0 and kp = (kBT/p) lbar0^m B
@@ -94,7 +98,8 @@ def angle_energy(x, x0, angles, cf):
     E = 0.0
     for t, c in cf.items():
         sel = angles[angles[:, 0] == t][:, 1:]
-        A, A0 = tri_area(x, sel), tri_area(x0, sel)
+        A = tri_area(x, sel)
+        A0 = np.full(len(A), c["A0"]) if "A0" in c else tri_area(x0, sel)
         E += np.sum(c["kd"] * (A - A0) ** 2 / (2 * A0))
     return E
 
@@ -115,7 +120,8 @@ def dihedral_energy(x, x0, dihedrals, cf):
     for t, c in cf.items():
         sel = dihedrals[dihedrals[:, 0] == t][:, 1:]
         kb = 2 * c["kc"] / np.sqrt(3)
-        E += np.sum(kb * (1 - np.cos(signed_theta(x, sel) - signed_theta(x0, sel))))
+        th0 = np.radians(c["theta0"]) if "theta0" in c else signed_theta(x0, sel)
+        E += np.sum(kb * (1 - np.cos(signed_theta(x, sel) - th0)))
     return E
 
 
@@ -133,13 +139,19 @@ def forces(energy, x, h=1e-4):
     return F
 
 
-cases = [("bond-wlc_pow.yaml", "bond_coeff", "Bonds", bond_energy, {"x0": 1 / 2.2, "m": 2.0}),
+BOLTZ = 0.0019872067    # LAMMPS's kB in units real (in.fourmol's units), for `temp`
+WLC = {"x0": 1 / 2.2, "m": 2.0}
+cases = [("bond-wlc_pow.yaml", "bond_coeff", "Bonds", bond_energy, WLC),
          ("angle-bloodlb_area.yaml", "angle_coeff", "Angles", angle_energy, {}),
-         ("dihedral-bloodlb_bending.yaml", "dihedral_coeff", "Dihedrals", dihedral_energy, {})]
+         ("dihedral-bloodlb_bending.yaml", "dihedral_coeff", "Dihedrals", dihedral_energy, {}),
+         ("bond-wlc_pow_l0.yaml", "bond_coeff", "Bonds", bond_energy, WLC),
+         ("angle-bloodlb_area_A0.yaml", "angle_coeff", "Angles", angle_energy, {}),
+         ("dihedral-bloodlb_bending_theta0.yaml", "dihedral_coeff", "Dihedrals", dihedral_energy, {})]
 failed = 0
 for yname, key, section, efun, defaults in cases:
     ref = yaml.safe_load(open(os.path.join(args.tests, yname)))
-    x, x0, topo = read_data(os.path.join(args.tests, "data.membrane"))
+    data = "data.membrane" if ref["input_file"] == "in.membrane" else "data.fourmol"
+    x, x0, topo = read_data(os.path.join(args.inputs, data))
     cf = coeffs(ref[key], defaults)
 
     def energy(xx):
