@@ -117,9 +117,7 @@ def run_mpi(args, ranks, cmd, log_path, cwd):
     # Ranks pinned to cores so repeated runs give comparable numbers.
     full = [args.mpirun, "--bind-to", "core", "-np", str(ranks)] + cmd
     try:
-        p = subprocess.run(full, cwd=cwd, env=mpi_env(), stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, universal_newlines=True,
-                           timeout=args.timeout)
+        p = bloodlb.launch(full, cwd=cwd, timeout=args.timeout, env=mpi_env())
         out = p.stdout
     except subprocess.TimeoutExpired as e:
         out = e.stdout or ""
@@ -165,8 +163,7 @@ def copy_bandwidth(args, ranks, rundir):
 
 def has_bloodlb(lmp):
     try:
-        p = subprocess.run([str(lmp), "-h"], env=mpi_env(), stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, universal_newlines=True, timeout=60)
+        p = bloodlb.launch([str(lmp), "-h"], timeout=60, env=mpi_env())
     except (OSError, subprocess.TimeoutExpired):
         return False
     return "bloodlb/fluid" in p.stdout
