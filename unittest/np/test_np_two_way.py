@@ -6,7 +6,7 @@ lattice's own self-mobility 1/(g eta dx), g measured at init (core/coupling).
    a uniform body force on the fluid) moves at F (1/(6 pi eta a) - 2.837/(6 pi eta L)), Hasimoto's
    periodic Stokes mobility, within 1%, at L = 16 (the size g is measured on) and at L = 24 and
    32, where the periodic shift no longer cancels against the one in g by construction; the
-   shift from L = 16 to 24 and 32 on the same path is Hasimoto's within 3%. Without the correction (friction_g none) it
+   shift from L = 16 to 24 and 32 of a particle held in place is Hasimoto's within 1%. Without the correction (friction_g none) it
    is faster by the lattice's 1/(g eta dx), which the test also sees.
 2. Momentum: the forces spread into the fluid sum to the applied force exactly, across ranks:
    with the balancing body force the fluid momentum stays zero to round-off on 2 ranks while the
@@ -100,13 +100,17 @@ def stokes_fft(L, src, dst):
     return sum(wt * ux[idx] for idx, wt in corners(np.asarray(dst)))
 
 
-def pair_mobility(lmp, w, ck):
-    L, Fx, steps = 32, 2e-5, 1500
-    xa = np.array([8.37, 8.21, 8.13])
-    others = {"along": xa + [8.0, 0, 0], "across": xa + [0, 8.0, 0]}
+XA = np.array([8.37, 8.21, 8.13])    # the pulled particle of the static runs
+FS = 2e-5                            # its x force: it moves 0.03 in STATIC_STEPS
+STATIC_STEPS = 1500                  # the flow settles in a few L^2/(4 pi^2 nu) (155 at L = 32)
+
+
+def static_pull(lmp, w, L, others=()):
+    """A particle at XA pulled along x by FS, and free particles at `others`, in a periodic cube
+    of side L (net force balanced by a body force): the thermo values of the last step."""
     V = float(L) ** 3
-    atoms = "".join(f"create_atoms 1 single {p[0]!r} {p[1]!r} {p[2]!r}\n" for p in [xa] + list(others.values()))
-    names = [f"{c}{n}" for n in (1, 2, 3) for c in ("x", "y", "z", "vx")]
+    atoms = "".join(f"create_atoms 1 single {p[0]!r} {p[1]!r} {p[2]!r}\n" for p in [XA] + list(others))
+    names = [f"{c}{n}" for n in range(1, 2 + len(others)) for c in ("x", "y", "z", "vx")]
     variables = "".join(f"variable {v} equal {v[:-1]}[{v[-1]}]\n" for v in names)
     out = run_lammps(lmp, w, f"""units lj
 atom_style atomic
@@ -118,19 +122,23 @@ create_box 1 box
 group pulled id 1
 timestep 1.0
 comm_modify cutoff 1.0
-fix fl all bloodlb/fluid dx 1.0 tau {TAU} density 1.0 force {-Fx / V!r} 0 0
+fix fl all bloodlb/fluid dx 1.0 tau {TAU} density 1.0 force {-FS / V!r} 0 0
 fix np all bloodlb/np fluid fl temp 1e-300 seed 1 radius {A} coupling two-way
-fix push pulled addforce {Fx!r} 0.0 0.0
+fix push pulled addforce {FS!r} 0.0 0.0
 {variables}thermo_style custom step {" ".join("v_" + v for v in names)}
 thermo_modify format float %.15g
-thermo {steps}
-run {steps}
-""", "pair")
-    th = thermo(out)[0]
-    pa = np.array([th[f"v_{c}1"][-1] for c in "xyz"])
-    for n, (name, _) in enumerate(others.items(), start=2):
-        pb = np.array([th[f"v_{c}{n}"][-1] for c in "xyz"])
-        got = th[f"v_vx{n}"][-1] / Fx
+thermo {STATIC_STEPS}
+run {STATIC_STEPS}
+""", f"static{L}_{len(others)}")
+    return {k: v[-1] for k, v in thermo(out)[0].items()}
+
+
+def pair_mobility(th, L, others, ck):
+    """The free particles of a static run against the periodic Stokes flow of the pulled one."""
+    pa = np.array([th[f"v_{c}1"] for c in "xyz"])
+    for n, name in enumerate(others, start=2):
+        pb = np.array([th[f"v_{c}{n}"] for c in "xyz"])
+        got = th[f"v_vx{n}"] / FS
         want = stokes_fft(L, pa, pb)
         r = pb - pa
         rn = np.linalg.norm(r)
@@ -156,21 +164,22 @@ def main():
     ck.check(bool(m), f"g measured at init: {g:.6g}, reported in the log")
     ck.check(abs(mob / want - 1) <= 0.01,
              f"drag L={L}: mobility {mob:.6f}, Hasimoto {want:.6f}, ratio {mob / want:.5f} (limit 1%)")
-    # Larger boxes, over the first 4000 steps of the same path (same start, same force): the
-    # lattice part of the mobility depends on where the particle is in its cell, and 2000 steps
-    # (4 cells) do not average it out (1% between 500-step windows), but the same path samples
-    # the same positions in every box. So the shift from the L = 16 run's first 4000 steps is
-    # Hasimoto's, and the L = 16 long-run mobility plus that shift is Hasimoto's mobility.
-    mob16s = mobility_fit(th, 4000)
+    # Larger boxes. The lattice part of a moving particle's mobility depends on where it is in
+    # its cell (1% between 500-step windows at L = 16), which a long path averages out; a short
+    # run in a large box would not. A particle held at one place (a small force moves it 0.03)
+    # has the same lattice part in every box, so its mobility changes from L = 16 to L by
+    # Hasimoto's shift alone, and the L = 16 path-averaged mobility plus that shift is the
+    # mobility at L. The L = 32 run also holds the free particles of check 4.
+    others = {"along": XA + [8.0, 0, 0], "across": XA + [0, 8.0, 0]}
+    static = {LL: static_pull(a.lmp, w, LL, others.values() if LL == 32 else ()) for LL in (16, 24, 32)}
     for LL in (24, 32):
-        mobL = mobility_fit(drag(a.lmp, w, LL, steps=4000)[1], 4000)
+        got = (static[LL]["v_vx1"] - static[16]["v_vx1"]) / FS
         shift = HASIMOTO / (6 * np.pi * ETA) * (1 / L - 1 / LL)
-        ck.check(abs((mobL - mob16s) / shift - 1) <= 0.03, f"drag L={LL} - L={L} on the same path: "
-                 f"{mobL - mob16s:.6f}, Hasimoto's shift {shift:.6f} (limit 3%)")
+        ck.check(abs(got / shift - 1) <= 0.01, f"drag L={LL} - L={L}, particle held in place: {got:.6f}, "
+                 f"Hasimoto's shift {shift:.6f} (ratio {got / shift:.4f}, limit 1%)")
         wantL = 1 / (6 * np.pi * ETA * A) - HASIMOTO / (6 * np.pi * ETA * LL)
-        corr = mob + mobL - mob16s
-        ck.check(abs(corr / wantL - 1) <= 0.01, f"drag L={LL}: mobility {corr:.6f} (path-averaged), "
-                 f"Hasimoto {wantL:.6f}, ratio {corr / wantL:.5f} (limit 1%)")
+        ck.check(abs((mob + got) / wantL - 1) <= 0.01, f"drag L={LL}: mobility {mob + got:.6f} "
+                 f"(path-averaged), Hasimoto {wantL:.6f}, ratio {(mob + got) / wantL:.5f} (limit 1%)")
     mob0, _, _ = drag(a.lmp, w, L, g="none")
     excess = mob0 - mob
     ck.check(abs(excess * g * ETA - 1) <= 0.02,
@@ -228,7 +237,7 @@ run 3000
     run_lammps(a.lmp, w, shear_script("1 1 1", "one-way"), "shear_oneway")
     d = np.abs(final_positions("dump.shear") - ref).max()
     ck.check(d >= 1e-6, f"forced particles: two-way vs one-way differ by {d:.3e} (the fluid responds)")
-    pair_mobility(a.lmp, w, ck)
+    pair_mobility(static[32], 32, others, ck)
     ck.finish()
 
 
