@@ -28,6 +28,8 @@ import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "python"))
+import bloodlb  # noqa: E402  (the MPI environment, shared with the tests and examples)
 BYTES_PER_NODE_UPDATE = 19 * 8 * 2
 DEFAULT_CASES = ["64x64x64_np1", "64x64x64_np2", "128x128x80_np1", "128x128x80_np2"]
 
@@ -108,21 +110,14 @@ def steps_for(work, nodes, lo, hi):
 
 
 def mpi_env():
-    env = dict(os.environ)
-    # Open MPI refuses to run as root without these (harmless otherwise).
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    env.setdefault("OMP_NUM_THREADS", "1")
-    return env
+    return bloodlb.mpi_env(oversubscribe=False, OMP_NUM_THREADS="1")
 
 
 def run_mpi(args, ranks, cmd, log_path, cwd):
     # Ranks pinned to cores so repeated runs give comparable numbers.
     full = [args.mpirun, "--bind-to", "core", "-np", str(ranks)] + cmd
     try:
-        p = subprocess.run(full, cwd=cwd, env=mpi_env(), stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, universal_newlines=True,
-                           timeout=args.timeout)
+        p = bloodlb.launch(full, cwd=cwd, timeout=args.timeout, env=mpi_env())
         out = p.stdout
     except subprocess.TimeoutExpired as e:
         out = e.stdout or ""
@@ -168,8 +163,7 @@ def copy_bandwidth(args, ranks, rundir):
 
 def has_bloodlb(lmp):
     try:
-        p = subprocess.run([str(lmp), "-h"], env=mpi_env(), stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, universal_newlines=True, timeout=60)
+        p = bloodlb.launch([str(lmp), "-h"], timeout=60, env=mpi_env())
     except (OSError, subprocess.TimeoutExpired):
         return False
     return "bloodlb/fluid" in p.stdout

@@ -10,15 +10,10 @@ so a particle whose image across the sheared boundary is not unwrapped continuou
 affine integral taken with the wrong y, shows up at once. Then: the same trajectories on 1 and 2
 ranks (the noise is keyed by atom ID and step, not by rank), and across a restart mid-run."""
 import os
-import sys
 
 import numpy as np
-
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from lbtest import Checks, parse_args, run_lammps, thermo, write_atoms_data  # noqa: E402
-from msd_diffusion import covariance, diffusion, read_dump  # noqa: E402
+from bloodlb import Checks, parse_args, read_dump, run_lammps, thermo, write_atoms_data
+from msd_diffusion import covariance, diffusion
 
 N_NP, L, GDOT, MU, A, T = 5000, 8, 1.0e-3, 1.0 / 6.0, 0.5, 1.0e-4
 STEPS, EVERY = 10000, 250
@@ -80,8 +75,13 @@ def check_raw_law(th, ck):
         ck.check(z.max() <= 4.0, f"{name}: end {got[-1]:.6g} vs exact {want[-1]:.6g}, "
                  f"max |z| = {z.max():.2f} (limit 4 sigma)")
     # the dispersion term must really be there (guards against a test that passes with gdot = 0)
+    # (the ratio of two variances of N samples each: relative sampling error sqrt(4/N), 4 sigma);
+    # with gdot = 0 the ratio would be 1, not 34
     ratio = th["c_msd[7]"][-1] / th["c_msd[8]"][-1]
-    print(f"raw <dx^2>/<dy^2> at the end = {ratio:.2f} (exact {1 + GDOT**2 * t[-1]**2 / 3:.2f})")
+    exact = 1 + GDOT**2 * t[-1]**2 / 3
+    ck.check(abs(ratio / exact - 1) <= 4 * np.sqrt(4 / n) and exact > 10,
+             f"raw <dx^2>/<dy^2> at the end = {ratio:.2f}, exact {exact:.2f} "
+             f"(limit {4 * np.sqrt(4 / n):.0%}): the shear dispersion is there")
 
 
 def check_nonaffine(dump, ck, label):
