@@ -9,7 +9,7 @@ Each block is run whole, as one input, a few steps, in a scratch directory holdi
 leaves out and needs is added around it, by these rules and nothing else:
   * before it: its own set-up commands (units, atom_style, boundary, ...) if it creates no box;
     `units micro` and `atom_style bloodlb/membrane` unless it sets them; a periodic
-    16 x 16 x 12 box (2 atom types, 2 bond/angle/dihedral types) unless it creates one, or just
+    16 x 16 x 12 box (2 atom types, 3 bond/angle/dihedral types) unless it creates one, or just
     `region box` if it creates a box from a region it does not define;
   * after its create_box (or the added box): one cell (molecule rbc, type 1) if it uses a membrane
     style or fix and places none itself; 20 point particles of the last atom type (in a slab
@@ -108,7 +108,7 @@ MEMBRANE_FIXES = {"bloodlb/cell", "bloodlb/morse"}
 STYLES = [("bond", "wlc/pow", "mu0 6.3e-3 temp 310 x0 0.4545 m 2"), ("angle", "bloodlb/area", "kd 6.3e-3"),
           ("dihedral", "bloodlb/bending", "kc 2.4e-4")]
 BOX = ("region box prism 0 16 0 16 0 12 0 0 0\n"
-       "create_box 2 box bond/types 2 angle/types 2 dihedral/types 2 extra/bond/per/atom 10 &\n"
+       "create_box 2 box bond/types 3 angle/types 3 dihedral/types 3 extra/bond/per/atom 10 &\n"
        "  extra/angle/per/atom 10 extra/dihedral/per/atom 24 extra/special/per/atom 60\n")
 
 
@@ -122,7 +122,7 @@ def complete(text):
         pre.append("units micro")
     if "atom_style" not in words:
         pre.append("atom_style bloodlb/membrane")
-    ntypes, nbt = 2, {"bond": 2, "angle": 2, "dihedral": 2}
+    ntypes, nbt = 2, {"bond": 3, "angle": 3, "dihedral": 3}
     box = next((c for c in cmds if c[0] == "create_box"), None)
     if box is None:
         pre.append(BOX)
