@@ -7,6 +7,7 @@
 
 #include "coupling.h"
 #include "bloodlb_args.h"
+#include "bloodlb_restart.h"
 
 #include "atom.h"
 
@@ -32,7 +33,7 @@ using LB = bloodlb::Lattice;    // LAMMPS_NS has its own Lattice class
 namespace {
 constexpr double SQRT3 = 1.7320508075688772;
 constexpr double RESTART_MAGIC = 4.2428e9;    // marks our restart block
-constexpr double RESTART_VERSION = 2.0;    // 2: populations + the last step's per-node force
+constexpr double RESTART_VERSION = 3.0;    // 2: + the last step's per-node force; 3: checksum, dt
 
 uint64_t splitmix64(uint64_t x)
 {
@@ -731,7 +732,8 @@ void FixBloodlbFluid::write_vtk()
 ------------------------------------------------------------------------- */
 
 namespace {
-constexpr int RESTART_HEADER = 8;
+// meta of the section: N_x N_y N_z dx tau rho0 dt
+constexpr int RESTART_META = 7;
 }
 
 void FixBloodlbFluid::write_restart(FILE *fp)
@@ -752,39 +754,50 @@ void FixBloodlbFluid::write_restart(FILE *fp)
       for (int j = 0; j < lat.ny(); ++j)
         for (int i = 0; i < lat.nx(); ++i)
           local[m++] = forcing_.field[d] ? forcing_.field[d][lat.idx(i, j, k)] : 0.0;
-  const double total = (double) (Q + 3) * N_[0] * N_[1] * N_[2] + RESTART_HEADER;
-  if (total * sizeof(double) > (double) INT_MAX)
+  const std::size_t n_payload = (std::size_t) (Q + 3) * N_[0] * N_[1] * N_[2];
+  const double bytes = bloodlb_restart::section_bytes(RESTART_META, n_payload);
+  if (bytes > (double) INT_MAX)
     error->all(FLERR, "Fix bloodlb/fluid: the fluid state ({:.3g} bytes) is too large for a LAMMPS "
-                      "restart file (2 GiB per fix)", total * sizeof(double));
+                      "restart file (2 GiB per fix)", bytes);
   grid_->gather(local.data(), Q + 3, global);
   if (comm->me != 0) return;
-  const double header[RESTART_HEADER] = {RESTART_MAGIC, RESTART_VERSION, (double) N_[0], (double) N_[1],
-                                         (double) N_[2], dx_, tau_, rho0_};
-  const int bytes = (int) (total * sizeof(double));
-  fwrite(&bytes, sizeof(int), 1, fp);
-  fwrite(header, sizeof(double), RESTART_HEADER, fp);
-  fwrite(global.data(), sizeof(double), global.size(), fp);
+  const std::vector<double> meta = {(double) N_[0], (double) N_[1], (double) N_[2], dx_, tau_,
+                                    rho0_, update->dt};
+  bloodlb_restart::write(fp, RESTART_MAGIC, RESTART_VERSION, meta, global.data(), global.size());
 }
 
 void FixBloodlbFluid::restart(char *buf)
 {
-  const double *h = reinterpret_cast<const double *>(buf);
-  if (h[0] != RESTART_MAGIC || h[1] != RESTART_VERSION)
-    error->all(FLERR, "Fix bloodlb/fluid: the restart data of fix {} is not a bloodlb/fluid state of "
-                      "this version", id);
-  if ((int) h[2] != N_[0] || (int) h[3] != N_[1] || (int) h[4] != N_[2])
-    error->all(FLERR, "Fix bloodlb/fluid: restart grid {}x{}x{} does not match the grid {}x{}x{} of this "
-                      "box with dx = {}", (int) h[2], (int) h[3], (int) h[4], N_[0], N_[1], N_[2], dx_);
-  if (std::fabs(h[5] - dx_) > 1e-12 * dx_)
-    error->all(FLERR, "Fix bloodlb/fluid: restart dx = {} differs from dx = {}", h[5], dx_);
-  if ((std::fabs(h[6] - tau_) > 1e-12 * tau_ || h[7] != rho0_) && comm->me == 0)
-    error->warning(FLERR, "Fix bloodlb/fluid: restart state was made with tau = {} and density {}; "
-                          "continuing with tau = {} and density {}", h[6], h[7], tau_, rho0_);
-  LB &lat = grid_->lattice();
+  namespace rs = bloodlb_restart;
+  const std::string who = fmt::format("Fix bloodlb/fluid {}", id);
+  const rs::Section sec = rs::open(error, who, buf, RESTART_MAGIC, RESTART_VERSION, RESTART_META);
+  const double *h = sec.meta;
   const int Q = LB::Q;
+  const std::size_t need = (std::size_t) (Q + 3) * N_[0] * N_[1] * N_[2];
+  // a section of the right length is checked before its values are believed; one of another
+  // length is either another grid (said so below) or corrupted (said so by verify)
+  const bool sized = sec.n_payload == need;
+  if (sized) rs::verify(error, who, buf, sec, need);
+  if ((int) h[0] != N_[0] || (int) h[1] != N_[1] || (int) h[2] != N_[2])
+    error->all(FLERR, "{}: restart grid {}x{}x{} does not match the grid {}x{}x{} of this box with "
+                      "dx = {}", who, (int) h[0], (int) h[1], (int) h[2], N_[0], N_[1], N_[2], dx_);
+  if (!sized) rs::verify(error, who, buf, sec, need);
+  if (std::fabs(h[3] - dx_) > 1e-12 * dx_)
+    error->all(FLERR, "{}: restart dx = {} differs from dx = {}", who, h[3], dx_);
+  // the populations are lattice velocities of the step they were written with: another dt
+  // would scale the physical flow by dt_old/dt and, with 'viscosity', change tau
+  if (std::fabs(h[6] - update->dt) > 1e-12 * h[6])
+    error->all(FLERR, "{}: the restart state was written with timestep {}, the fix is defined with "
+                      "timestep {}; its lattice velocities would mean a flow {:.6g} times as fast: "
+                      "define the fix with timestep {} and change it between runs", who, h[6],
+               update->dt, h[6] / update->dt, h[6]);
+  if ((std::fabs(h[4] - tau_) > 1e-12 * tau_ || h[5] != rho0_) && comm->me == 0)
+    error->warning(FLERR, "Fix bloodlb/fluid: restart state was made with tau = {} and density {}; "
+                          "continuing with tau = {} and density {}", h[4], h[5], tau_, rho0_);
+  LB &lat = grid_->lattice();
   const std::size_t nloc = (std::size_t) lat.nx() * lat.ny() * lat.nz();
   std::vector<double> local((Q + 3) * nloc);
-  grid_->scatter_from_global(h + RESTART_HEADER, Q + 3, local.data());
+  grid_->scatter_from_global(sec.payload, Q + 3, local.data());
   std::size_t m = 0;
   for (int q = 0; q < Q; ++q)
     for (int k = 0; k < lat.nz(); ++k)

@@ -14,6 +14,8 @@
 
 #include "fix_bloodlb_nonaffine.h"
 
+#include "bloodlb_restart.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -163,18 +165,23 @@ int FixBloodlbNonaffine::maxsize_restart()
   return NVAL + 1;
 }
 
+namespace {
+constexpr double RESTART_MAGIC = 4.2429e9;    // marks our restart section
+constexpr double RESTART_VERSION = 1.0;
+}    // namespace
+
 void FixBloodlbNonaffine::write_restart(FILE *fp)
 {
-  if (comm->me == 0) {
-    int size = sizeof(double);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(&strain, sizeof(double), 1, fp);
-  }
+  if (comm->me == 0) bloodlb_restart::write(fp, RESTART_MAGIC, RESTART_VERSION, {}, &strain, 1);
 }
 
 void FixBloodlbNonaffine::restart(char *buf)
 {
-  std::memcpy(&strain, buf, sizeof(double));
+  namespace rs = bloodlb_restart;
+  const std::string who = fmt::format("Fix {} (the store of a compute msd/nonaffine)", id);
+  const rs::Section sec = rs::open(error, who, buf, RESTART_MAGIC, RESTART_VERSION, 0);
+  rs::verify(error, who, buf, sec, 1);
+  strain = sec.payload[0];
 }
 
 double FixBloodlbNonaffine::memory_usage()
