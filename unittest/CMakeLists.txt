@@ -52,3 +52,14 @@ foreach(t ${MEMBRANE_TESTS})
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/membrane_${name})
   set_tests_properties(membrane.${name} PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 300)
 endforeach()
+
+# robustness: generated bad argument lists for every style and the mesh tool (unittest/fuzz)
+file(GLOB FUZZ_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/test_*.py)
+foreach(t ${FUZZ_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  string(REPLACE "test_" "" name ${name})
+  add_test(NAME fuzz.${name}
+           COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
+  set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 600)
+endforeach()
