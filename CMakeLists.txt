@@ -15,6 +15,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 set(BLOODLB_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/USER-BLOODLB)
 set(BLOODLB_ARCH_FLAGS "-march=native" CACHE STRING "Architecture flags for the package's hot loops")
+# make sanitize: AddressSanitizer + UndefinedBehaviorSanitizer on our code only (the package's
+# styles, the core, the tests and tools); LAMMPS's own sources stay uninstrumented, which ASan
+# allows as long as the executable links its runtime
+option(BLOODLB_SANITIZE "Build the package, its core and tests with -fsanitize=address,undefined" OFF)
+set(BLOODLB_SANITIZE_COMPILE "")
+if(BLOODLB_SANITIZE)
+  set(BLOODLB_SANITIZE_COMPILE -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+endif()
 
 # The LAMMPS-free core: lattice, kernels, Lees-Edwards geometry (tested on its own).
 add_subdirectory(src/USER-BLOODLB/core)
@@ -44,6 +52,11 @@ target_link_libraries(lammps PRIVATE bloodlb_core)
 # our style headers (included by modify.cpp etc.) use C++17
 set_target_properties(lammps lmp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 set_source_files_properties(${BLOODLB_STYLE_SOURCES} PROPERTIES COMPILE_OPTIONS "-O3;${BLOODLB_ARCH_FLAGS}")
+if(BLOODLB_SANITIZE)
+  # source properties are per directory: these must be set where the lammps target lives
+  set_source_files_properties(${BLOODLB_STYLE_SOURCES} TARGET_DIRECTORY lammps PROPERTIES
+                              COMPILE_OPTIONS "${BLOODLB_SANITIZE_COMPILE}")
+endif()
 
 enable_testing()
 add_subdirectory(unittest)
@@ -52,3 +65,13 @@ add_subdirectory(tools/mesh)
 add_executable(np_correlation_cli tools/np_correlation_cli.cpp)
 target_link_libraries(np_correlation_cli PRIVATE bloodlb_core)
 add_subdirectory(bench)
+
+if(BLOODLB_SANITIZE)
+  foreach(t bloodlb_core test_core rbc_mesh np_correlation_cli)
+    target_compile_options(${t} PRIVATE ${BLOODLB_SANITIZE_COMPILE})
+  endforeach()
+  # every executable linking the core or liblammps (lmp, the force-style tests) gets the
+  # sanitizer runtimes; a static library's private link options do not reach them
+  target_link_options(bloodlb_core INTERFACE -fsanitize=address,undefined)
+  target_link_options(lammps INTERFACE -fsanitize=address,undefined)
+endif()

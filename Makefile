@@ -6,7 +6,7 @@ PYTHON := /usr/bin/python3
 export OMPI_ALLOW_RUN_AS_ROOT := 1
 export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
 
-.PHONY: all deps build test demo bench stability-map clean
+.PHONY: all deps build test demo bench stability-map sanitize clean
 
 all: build
 
@@ -28,6 +28,22 @@ bench: build
 
 stability-map: build
 	$(PYTHON) tools/stability_map.py --lmp $(BUILD_DIR)/lmp --out doc/img/stability_map.png
+
+# ASan + UBSan on the package, core, tests and tools (LAMMPS itself uninstrumented) in its own
+# build dir; every sanitizer report goes to a file, so one hidden in a test that expects an
+# ERROR still fails the target. Open MPI's allocations are not ours to fix: no leak checking.
+SANITIZE_DIR ?= $(CURDIR)/build-sanitize
+SANITIZE_TESTS ?= .
+sanitize: deps
+	BUILD_DIR=$(SANITIZE_DIR) BLOODLB_CMAKE_ARGS=-DBLOODLB_SANITIZE=ON bash scripts/build.sh
+	rm -rf $(SANITIZE_DIR)/sanitizer-reports && mkdir -p $(SANITIZE_DIR)/sanitizer-reports
+	cd $(SANITIZE_DIR) && \
+	  ASAN_OPTIONS=detect_leaks=0:log_path=$(SANITIZE_DIR)/sanitizer-reports/asan \
+	  UBSAN_OPTIONS=print_stacktrace=1:log_path=$(SANITIZE_DIR)/sanitizer-reports/ubsan \
+	  ctest --output-on-failure --timeout 1800 -j2 -R '$(SANITIZE_TESTS)' $(SANITIZE_EXCLUDE)
+	@if [ -n "$$(ls -A $(SANITIZE_DIR)/sanitizer-reports)" ]; then \
+	  cat $(SANITIZE_DIR)/sanitizer-reports/*; echo "sanitizer reports above"; exit 1; fi
+	@echo "sanitize: no ASan/UBSan report"
 
 clean:
 	rm -rf $(BUILD_DIR)
