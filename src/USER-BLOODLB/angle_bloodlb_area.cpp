@@ -16,6 +16,7 @@
 #include "neighbor.h"
 
 #include "bloodlb_args.h"
+#include "bloodlb_restart.h"
 #include "membrane.h"
 
 #include <cmath>
@@ -23,6 +24,9 @@
 
 using namespace LAMMPS_NS;
 namespace mb = bloodlb::membrane;
+namespace {
+constexpr double RESTART_MAGIC = 4.2432e9;    // ends this style's coefficients in a restart file
+}
 
 AngleBloodlbArea::AngleBloodlbArea(LAMMPS *lmp) : Angle(lmp), kd(nullptr), a0fix(nullptr) {}
 
@@ -142,20 +146,17 @@ double AngleBloodlbArea::equilibrium_angle(int /*type*/) { return MathConst::MY_
 
 void AngleBloodlbArea::write_restart(FILE *fp)
 {
-  fwrite(&kd[1], sizeof(double), atom->nangletypes, fp);
-  fwrite(&a0fix[1], sizeof(double), atom->nangletypes, fp);
+  const std::size_t b = atom->nangletypes * sizeof(double);
+  bloodlb_restart::write_coeffs(fp, RESTART_MAGIC, {{&kd[1], b}, {&a0fix[1], b}});
 }
 
 void AngleBloodlbArea::read_restart(FILE *fp)
 {
   allocate();
   const int n = atom->nangletypes;
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &kd[1], sizeof(double), n, fp, nullptr, error);
-    utils::sfread(FLERR, &a0fix[1], sizeof(double), n, fp, nullptr, error);
-  }
-  MPI_Bcast(&kd[1], n, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&a0fix[1], n, MPI_DOUBLE, 0, world);
+  const std::size_t b = n * sizeof(double);
+  bloodlb_restart::read_coeffs(error, world, comm->me, "Angle bloodlb/area", fp, RESTART_MAGIC,
+                               {{&kd[1], b}, {&a0fix[1], b}});
   for (int i = 1; i <= n; i++) setflag[i] = 1;
 }
 

@@ -1,6 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   BloodLB: the layout of the package's own global restart sections (fix bloodlb/fluid, the
-   store of compute msd/nonaffine), written and checked in one place.
+   BloodLB: the layout of the package's own restart data (the global sections of fix
+   bloodlb/fluid and of the store of compute msd/nonaffine, the coefficients of the bond, angle
+   and dihedral styles), written and checked in one place.
 
    A section is doubles: a header {magic, version, n_meta, n_payload, checksum}, then n_meta
    values describing what the state belongs to (grid, dx, dt, ...) and n_payload values of
@@ -14,10 +15,14 @@
 
 #include "checksum.h"
 #include "error.h"
+#include "utils.h"
+
+#include <mpi.h>
 
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -86,6 +91,55 @@ inline void verify(Error *error, const std::string &who, const char *buf, const 
   if (h != stored)
     error->all(FLERR, "{}: checksum mismatch in the restart section (stored {:016x}, computed "
                       "{:016x}): the restart file is corrupted", who, stored, h);
+}
+
+/* ----------------------------------------------------------------------
+   Coefficient sections of the bond, angle and dihedral styles: LAMMPS hands the styles the
+   file itself, so the arrays are followed by a trailer {magic, checksum} that read_coeffs
+   checks on rank 0 and reports on all ranks.
+------------------------------------------------------------------------- */
+
+struct Block {
+  void *data;
+  std::size_t bytes;
+};
+
+inline void write_coeffs(FILE *fp, double magic, std::initializer_list<Block> blocks)
+{
+  uint64_t h = bloodlb::FNV1A64_OFFSET;
+  for (const Block &b : blocks) {
+    fwrite(b.data, 1, b.bytes, fp);
+    h = bloodlb::fnv1a64(b.data, b.bytes, h);
+  }
+  double trailer[2] = {magic, 0.0};
+  std::memcpy(&trailer[1], &h, sizeof(double));
+  fwrite(trailer, sizeof(double), 2, fp);
+}
+
+inline void read_coeffs(Error *error, MPI_Comm world, int me, const std::string &who, FILE *fp,
+                        double magic, std::initializer_list<Block> blocks)
+{
+  int bad = 0;
+  if (me == 0) {
+    uint64_t h = bloodlb::FNV1A64_OFFSET;
+    for (const Block &b : blocks) {
+      utils::sfread(FLERR, b.data, 1, b.bytes, fp, nullptr, error);
+      h = bloodlb::fnv1a64(b.data, b.bytes, h);
+    }
+    double trailer[2];
+    utils::sfread(FLERR, trailer, sizeof(double), 2, fp, nullptr, error);
+    uint64_t stored;
+    std::memcpy(&stored, &trailer[1], sizeof(double));
+    bad = trailer[0] != magic ? 1 : (stored != h ? 2 : 0);
+  }
+  MPI_Bcast(&bad, 1, MPI_INT, 0, world);
+  if (bad == 1)
+    error->all(FLERR, "{}: the coefficients in the restart file are not this style's (the file is "
+                      "corrupted or from an older version)", who);
+  if (bad == 2)
+    error->all(FLERR, "{}: checksum mismatch in the coefficients of the restart file: the file is "
+                      "corrupted", who);
+  for (const Block &b : blocks) MPI_Bcast(b.data, (int) b.bytes, MPI_BYTE, 0, world);
 }
 
 }    // namespace bloodlb_restart

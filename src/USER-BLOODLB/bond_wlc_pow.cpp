@@ -17,6 +17,7 @@
 #include "update.h"
 
 #include "bloodlb_args.h"
+#include "bloodlb_restart.h"
 
 #include <cmath>
 #include <cstring>
@@ -24,6 +25,9 @@
 
 using namespace LAMMPS_NS;
 namespace mb = bloodlb::membrane;
+namespace {
+constexpr double RESTART_MAGIC = 4.2431e9;    // ends this style's coefficients in a restart file
+}
 
 BondWlcPow::BondWlcPow(LAMMPS *lmp) :
     Bond(lmp), mu0(nullptr), kbt(nullptr), xratio(nullptr), mexp(nullptr), l0fix(nullptr),
@@ -241,30 +245,19 @@ double BondWlcPow::equilibrium_distance(int type)
 
 void BondWlcPow::write_restart(FILE *fp)
 {
-  const int n = atom->nbondtypes;
-  fwrite(&mu0[1], sizeof(double), n, fp);
-  fwrite(&kbt[1], sizeof(double), n, fp);
-  fwrite(&xratio[1], sizeof(double), n, fp);
-  fwrite(&mexp[1], sizeof(double), n, fp);
-  fwrite(&l0fix[1], sizeof(double), n, fp);
+  const std::size_t b = atom->nbondtypes * sizeof(double);
+  bloodlb_restart::write_coeffs(fp, RESTART_MAGIC, {{&mu0[1], b}, {&kbt[1], b}, {&xratio[1], b},
+                                                    {&mexp[1], b}, {&l0fix[1], b}});
 }
 
 void BondWlcPow::read_restart(FILE *fp)
 {
   allocate();
   const int n = atom->nbondtypes;
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &mu0[1], sizeof(double), n, fp, nullptr, error);
-    utils::sfread(FLERR, &kbt[1], sizeof(double), n, fp, nullptr, error);
-    utils::sfread(FLERR, &xratio[1], sizeof(double), n, fp, nullptr, error);
-    utils::sfread(FLERR, &mexp[1], sizeof(double), n, fp, nullptr, error);
-    utils::sfread(FLERR, &l0fix[1], sizeof(double), n, fp, nullptr, error);
-  }
-  MPI_Bcast(&mu0[1], n, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&kbt[1], n, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&xratio[1], n, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&mexp[1], n, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&l0fix[1], n, MPI_DOUBLE, 0, world);
+  const std::size_t b = n * sizeof(double);
+  bloodlb_restart::read_coeffs(error, world, comm->me, "Bond wlc/pow", fp, RESTART_MAGIC,
+                               {{&mu0[1], b}, {&kbt[1], b}, {&xratio[1], b}, {&mexp[1], b},
+                                {&l0fix[1], b}});
   for (int i = 1; i <= n; i++) setflag[i] = 1;
   stale_ = true;
 }

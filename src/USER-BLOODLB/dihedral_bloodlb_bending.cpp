@@ -16,6 +16,7 @@
 #include "neighbor.h"
 
 #include "bloodlb_args.h"
+#include "bloodlb_restart.h"
 #include "membrane.h"
 
 #include <cmath>
@@ -23,6 +24,9 @@
 
 using namespace LAMMPS_NS;
 namespace mb = bloodlb::membrane;
+namespace {
+constexpr double RESTART_MAGIC = 4.2433e9;    // ends this style's coefficients in a restart file
+}
 
 DihedralBloodlbBending::DihedralBloodlbBending(LAMMPS *lmp) :
     Dihedral(lmp), kc(nullptr), kb(nullptr), theta0fix(nullptr), theta0set(nullptr)
@@ -157,23 +161,19 @@ void DihedralBloodlbBending::compute(int eflag, int vflag)
 void DihedralBloodlbBending::write_restart(FILE *fp)
 {
   const int n = atom->ndihedraltypes;
-  fwrite(&kc[1], sizeof(double), n, fp);
-  fwrite(&theta0fix[1], sizeof(double), n, fp);
-  fwrite(&theta0set[1], sizeof(int), n, fp);
+  bloodlb_restart::write_coeffs(fp, RESTART_MAGIC, {{&kc[1], n * sizeof(double)},
+                                                    {&theta0fix[1], n * sizeof(double)},
+                                                    {&theta0set[1], n * sizeof(int)}});
 }
 
 void DihedralBloodlbBending::read_restart(FILE *fp)
 {
   allocate();
   const int n = atom->ndihedraltypes;
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &kc[1], sizeof(double), n, fp, nullptr, error);
-    utils::sfread(FLERR, &theta0fix[1], sizeof(double), n, fp, nullptr, error);
-    utils::sfread(FLERR, &theta0set[1], sizeof(int), n, fp, nullptr, error);
-  }
-  MPI_Bcast(&kc[1], n, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&theta0fix[1], n, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&theta0set[1], n, MPI_INT, 0, world);
+  bloodlb_restart::read_coeffs(error, world, comm->me, "Dihedral bloodlb/bending", fp,
+                               RESTART_MAGIC, {{&kc[1], n * sizeof(double)},
+                                               {&theta0fix[1], n * sizeof(double)},
+                                               {&theta0set[1], n * sizeof(int)}});
   for (int i = 1; i <= n; i++) {
     mb::MembraneInput in;
     in.k_c = kc[i];
