@@ -21,7 +21,10 @@ set(BLOODLB_ARCH_FLAGS "-march=native" CACHE STRING "Architecture flags for the 
 option(BLOODLB_SANITIZE "Build the package, its core and tests with -fsanitize=address,undefined" OFF)
 set(BLOODLB_SANITIZE_COMPILE "")
 if(BLOODLB_SANITIZE)
-  set(BLOODLB_SANITIZE_COMPILE -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # undefined behaviour traps (SIGILL), which ASan reports with a stack into its log file: UBSan's
+  # own messages ignore log_path when combined with ASan
+  set(BLOODLB_SANITIZE_COMPILE -g -fsanitize=address,undefined -fsanitize-undefined-trap-on-error
+      -fno-omit-frame-pointer)
 endif()
 
 # The LAMMPS-free core: lattice, kernels, Lees-Edwards geometry (tested on its own).

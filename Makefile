@@ -31,15 +31,15 @@ stability-map: build
 
 # ASan + UBSan on the package, core, tests and tools (LAMMPS itself uninstrumented) in its own
 # build dir; every sanitizer report goes to a file, so one hidden in a test that expects an
-# ERROR still fails the target. Open MPI's allocations are not ours to fix: no leak checking.
+# ERROR still fails the target (undefined behaviour traps, and ASan reports the SIGILL with its
+# stack). Open MPI's allocations are not ours to fix: no leak checking.
 SANITIZE_DIR ?= $(CURDIR)/build-sanitize
 SANITIZE_TESTS ?= .
 sanitize: deps
 	BUILD_DIR=$(SANITIZE_DIR) BLOODLB_CMAKE_ARGS=-DBLOODLB_SANITIZE=ON bash scripts/build.sh
 	rm -rf $(SANITIZE_DIR)/sanitizer-reports && mkdir -p $(SANITIZE_DIR)/sanitizer-reports
 	cd $(SANITIZE_DIR) && \
-	  ASAN_OPTIONS=detect_leaks=0:log_path=$(SANITIZE_DIR)/sanitizer-reports/asan \
-	  UBSAN_OPTIONS=print_stacktrace=1:log_path=$(SANITIZE_DIR)/sanitizer-reports/ubsan \
+	  ASAN_OPTIONS=detect_leaks=0:handle_sigill=1:log_path=$(SANITIZE_DIR)/sanitizer-reports/asan \
 	  ctest --output-on-failure --timeout 1800 -j2 -R '$(SANITIZE_TESTS)' $(SANITIZE_EXCLUDE)
 	@if [ -n "$$(ls -A $(SANITIZE_DIR)/sanitizer-reports)" ]; then \
 	  cat $(SANITIZE_DIR)/sanitizer-reports/*; echo "sanitizer reports above"; exit 1; fi

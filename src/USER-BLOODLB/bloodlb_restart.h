@@ -49,8 +49,9 @@ inline void write(FILE *fp, double magic, double version, const std::vector<doub
   const int bytes = (int) section_bytes(meta.size(), n_payload);
   fwrite(&bytes, sizeof(int), 1, fp);
   fwrite(head, sizeof(double), HEADER, fp);
-  fwrite(meta.data(), sizeof(double), meta.size(), fp);
-  fwrite(payload, sizeof(double), n_payload, fp);
+  // an empty vector's data() may be null, which fwrite must not get even for 0 items
+  if (!meta.empty()) fwrite(meta.data(), sizeof(double), meta.size(), fp);
+  if (n_payload) fwrite(payload, sizeof(double), n_payload, fp);
 }
 
 struct Section {
