@@ -35,6 +35,9 @@ stability-map: build
 # stack). Open MPI's allocations are not ours to fix: no leak checking.
 SANITIZE_DIR ?= $(CURDIR)/build-sanitize
 SANITIZE_TESTS ?= .
+# the long physics validations (cost, not coverage: the same code paths run in the shorter
+# tests) and LAMMPS's own force-style tests (not our code)
+SANITIZE_EXCLUDE ?= -E 'rbc_stretch|np_shear|np_two_way|^lammps\.|shear_modulus|membrane.relax|morse_cell|morse_drive'
 sanitize: deps
 	BUILD_DIR=$(SANITIZE_DIR) BLOODLB_CMAKE_ARGS=-DBLOODLB_SANITIZE=ON bash scripts/build.sh
 	rm -rf $(SANITIZE_DIR)/sanitizer-reports && mkdir -p $(SANITIZE_DIR)/sanitizer-reports
