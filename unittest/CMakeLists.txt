@@ -61,4 +61,15 @@ endforeach()
 add_test(NAME docs.examples
          COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_examples.py --lmp $<TARGET_FILE:lmp>
                  --rbc-mesh $<TARGET_FILE:rbc_mesh> --workdir ${CMAKE_CURRENT_BINARY_DIR}/docs_examples)
-set_tests_properties(docs.examples PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 600)
+set_tests_properties(docs.examples PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 600)
+
+# robustness: generated bad argument lists for every style and the mesh tool (unittest/fuzz)
+file(GLOB FUZZ_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/test_*.py)
+foreach(t ${FUZZ_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  string(REPLACE "test_" "" name ${name})
+  add_test(NAME fuzz.${name}
+           COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
+  set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 600)
+endforeach()
