@@ -52,3 +52,15 @@ foreach(t ${MEMBRANE_TESTS})
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/membrane_${name})
   set_tests_properties(membrane.${name} PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 300)
 endforeach()
+
+# cell output: compute bloodlb/cell, dump bloodlb/vtp (cells written by the drivers or made
+# with the mesh tool)
+file(GLOB CELLS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cells/test_*.py)
+foreach(t ${CELLS_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  string(REPLACE "test_" "" name ${name})
+  add_test(NAME cells.${name}
+           COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/cells_${name})
+  set_tests_properties(cells.${name} PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 300)
+endforeach()

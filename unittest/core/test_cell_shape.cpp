@@ -119,6 +119,7 @@ TEST(CellShape, SphereHasNoDeformation)
   const cell_shape::Shape s = cell_shape::shape(ellipsoid(mesh::icosphere(3), 2, 2, 2, 0.7), ShapeFrom::VERTICES);
   EXPECT_NEAR(s.D, 0.0, 1e-14);
   EXPECT_NEAR(s.L, 2.0, 1e-12);
+  EXPECT_EQ(s.inclination, 0.0);
 }
 
 // Rigid rotation about any axis: omega recovered to round-off, for any shape

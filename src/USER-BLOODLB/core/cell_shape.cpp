@@ -98,7 +98,8 @@ Shape shape(const Moments &m, ShapeFrom from)
   sh.L = std::sqrt(factor * std::max(mean + rad, 0.0));
   sh.B = std::sqrt(factor * std::max(mean - rad, 0.0));
   sh.D = (sh.L + sh.B > 0.0) ? (sh.L - sh.B) / (sh.L + sh.B) : 0.0;
-  double th = rad > 0.0 ? 0.5 * std::atan2(s[3], half) : 0.0;    // in [-pi/2, pi/2]
+  // a round section has no long axis: 0 rather than the direction of round-off
+  double th = rad > 1e-12 * mean ? 0.5 * std::atan2(s[3], half) : 0.0;    // in [-pi/2, pi/2]
   if (th <= -0.5 * M_PI) th += M_PI;
   sh.inclination = th;
   return sh;

@@ -30,7 +30,8 @@ struct Shape {
   double axes[3];       // semi-axes of the equivalent ellipsoid, largest first
   double L, B;          // its semi-axes in the xy plane (L >= B), from the xy block
   double D;             // Taylor deformation index (L - B) / (L + B)
-  double inclination;   // angle of the L axis to x in the xy plane, radians in (-pi/2, pi/2]
+  double inclination;   // angle of the L axis to x in the xy plane, radians in (-pi/2, pi/2];
+                        // 0 for a round section (L - B below 1e-12 L)
 };
 
 // Vertices: the ellipsoid whose surface, sampled like an affine image of a uniform sphere

@@ -1,0 +1,220 @@
+/* ----------------------------------------------------------------------
+   BloodLB: compute bloodlb/cell. Two reductions per call, each over all cells at once:
+   (1) mass, unwrapped centre and centre velocity; (2) the moments about the centre (vertex
+   second moments, angular momentum, triangles' area, volume and solid second moments). Moments
+   are taken about the centre, not the origin, because unwrapped positions grow without bound
+   under shear and raw moments about the origin would cancel badly. A triangle (an angle) is
+   counted by the rank owning its middle atom, with the other two vertices at their closest
+   images, as in fix bloodlb/cell.
+------------------------------------------------------------------------- */
+
+#include "compute_bloodlb_cell.h"
+
+#include "atom.h"
+#include "atom_vec.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "memory.h"
+#include "update.h"
+
+#include "bloodlb_args.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+namespace cs = bloodlb::cell_shape;
+
+ComputeBloodlbCell::ComputeBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), ncell_(0), from_(cs::ShapeFrom::VERTICES)
+{
+  using namespace bloodlb_args;
+  Parser p(error, "Compute bloodlb/cell");
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (key == "shape") {
+      p.need(iarg, narg, arg, 1);
+      from_ = p.choice(key, arg[iarg + 1], {"vertices", "volume"}) == 0 ? cs::ShapeFrom::VERTICES
+                                                                        : cs::ShapeFrom::VOLUME;
+    } else
+      p.unknown(arg[iarg], {"shape"});
+  }
+  if (!atom->molecule_flag)
+    p.fail("needs molecule IDs (one per cell): use atom_style bloodlb/membrane or another "
+           "style with molecules");
+  if (atom->molecular != Atom::MOLECULAR || !atom->avec->angles_allow)
+    p.fail("needs the cells' triangles as angles (atom style with angles)");
+
+  ncell_ = max_molecule();
+  if (ncell_ < 1)
+    p.fail(fmt::format("group '{}' has no atom with a molecule ID > 0 (no cell)", arg[1]));
+
+  array_flag = 1;
+  size_array_rows = ncell_;
+  size_array_cols = NCOLUMNS;
+  extarray = 0;
+  memory->create(array, ncell_, NCOLUMNS, "bloodlb/cell:array");
+}
+
+ComputeBloodlbCell::~ComputeBloodlbCell()
+{
+  memory->destroy(array);
+}
+
+int ComputeBloodlbCell::max_molecule() const
+{
+  tagint mx = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) mx = std::max(mx, atom->molecule[i]);
+  tagint all = 0;
+  MPI_Allreduce(&mx, &all, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  return (int) all;
+}
+
+void ComputeBloodlbCell::init()
+{
+  // rows are fixed once thermo and fix ave/time have seen them
+  const int n = max_molecule();
+  if (n != ncell_)
+    error->all(FLERR, "Compute bloodlb/cell: the largest molecule ID in group '{}' is now {}, "
+                      "was {} when the compute was defined: redefine the compute",
+               group->names[igroup], n, ncell_);
+}
+
+void ComputeBloodlbCell::unwrapped_velocity(LAMMPS *lmp, int i, double u[3])
+{
+  Atom *atom = lmp->atom;
+  Domain *domain = lmp->domain;
+  const double *v = atom->v[i];
+  u[0] = v[0];
+  u[1] = v[1];
+  u[2] = v[2];
+  if (!domain->deform_vremap || !(atom->mask[i] & domain->deform_groupbit)) return;
+  const imageint im = atom->image[i];
+  const int xb = (im & IMGMASK) - IMGMAX;
+  const int yb = (im >> IMGBITS & IMGMASK) - IMGMAX;
+  const int zb = (im >> IMG2BITS) - IMGMAX;
+  const double *hr = domain->h_rate;
+  if (domain->triclinic) {
+    u[0] += xb * hr[0] + yb * hr[5] + zb * hr[4];
+    u[1] += yb * hr[1] + zb * hr[3];
+    u[2] += zb * hr[2];
+  } else {
+    u[0] += xb * hr[0];
+    u[1] += yb * hr[1];
+    u[2] += zb * hr[2];
+  }
+}
+
+void ComputeBloodlbCell::compute_array()
+{
+  invoked_array = update->ntimestep;
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  const tagint *mol = atom->molecule;
+  double **x = atom->x;
+  const double *rmass = atom->rmass, *mass = atom->mass;
+  const int *type = atom->type;
+
+  // (1) centres
+  xu_.resize(3 * (size_t) nlocal);
+  vu_.resize(3 * (size_t) nlocal);
+  centre_loc_.assign(7 * (size_t) ncell_, 0.0);
+  centre_.resize(7 * (size_t) ncell_);
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || mol[i] <= 0) continue;
+    double *p = &xu_[3 * i], *u = &vu_[3 * i];
+    domain->unmap(x[i], atom->image[i], p);
+    unwrapped_velocity(lmp, i, u);
+    const double m = rmass ? rmass[i] : mass[type[i]];
+    double *c = &centre_loc_[7 * (mol[i] - 1)];
+    c[0] += m;
+    for (int d = 0; d < 3; d++) {
+      c[1 + d] += m * p[d];
+      c[4 + d] += m * u[d];
+    }
+  }
+  MPI_Allreduce(centre_loc_.data(), centre_.data(), 7 * ncell_, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < ncell_; k++) {
+    double *c = &centre_[7 * k];
+    if (c[0] > 0.0)
+      for (int d = 1; d < 7; d++) c[d] /= c[0];
+  }
+
+  // (2) moments about the centres
+  mom_loc_.assign(ncell_, cs::Moments());
+  mom_.resize(ncell_);
+  int missing = 0;
+  tagint miss = 0;    // middle atom of the first triangle with a missing atom
+  const tagint *tag = atom->tag;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || mol[i] <= 0) continue;
+    const int k = mol[i] - 1;
+    const double *c = &centre_[7 * k];
+    const double r[3] = {xu_[3 * i] - c[1], xu_[3 * i + 1] - c[2], xu_[3 * i + 2] - c[3]};
+    const double u[3] = {vu_[3 * i] - c[4], vu_[3 * i + 1] - c[5], vu_[3 * i + 2] - c[6]};
+    cs::Moments &mo = mom_loc_[k];
+    mo.add_vertex(rmass ? rmass[i] : mass[type[i]], r, u);
+    for (int m = 0; m < atom->num_angle[i]; m++) {
+      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
+      int a = atom->map(atom->angle_atom1[i][m]);
+      int b = atom->map(atom->angle_atom3[i][m]);
+      if (a < 0 || b < 0) {
+        if (!missing++) miss = tag[i];
+        continue;
+      }
+      a = domain->closest_image(i, a);
+      b = domain->closest_image(i, b);
+      double p[3][3];
+      for (int d = 0; d < 3; d++) {
+        p[0][d] = r[d] + (x[a][d] - x[i][d]);
+        p[1][d] = r[d];
+        p[2][d] = r[d] + (x[b][d] - x[i][d]);
+      }
+      mo.add_triangle(p[0], p[1], p[2]);
+    }
+  }
+  int missing_all = 0;
+  MPI_Allreduce(&missing, &missing_all, 1, MPI_INT, MPI_SUM, world);
+  if (missing_all) {
+    tagint any = 0;
+    MPI_Allreduce(&miss, &any, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+    error->all(FLERR, "Compute bloodlb/cell: {} triangles have a vertex missing on the rank of "
+                      "their middle atom at step {} (e.g. the one around atom {}): increase "
+                      "comm_modify cutoff to at least the longest membrane edge",
+               missing_all, update->ntimestep, any);
+  }
+  MPI_Allreduce(mom_loc_.data(), mom_.data(), cs::MOMENTS_DOUBLES * ncell_, MPI_DOUBLE, MPI_SUM,
+                world);
+
+  for (int k = 0; k < ncell_; k++) {
+    double *row = array[k];
+    const cs::Moments &mo = mom_[k];
+    const double *c = &centre_[7 * k];
+    std::fill(row, row + NCOLUMNS, 0.0);
+    if (!(mo.mass > 0.0)) continue;
+    for (int d = 0; d < 3; d++) {
+      row[d] = c[1 + d];
+      row[3 + d] = c[4 + d];
+    }
+    cs::rotation_rate(mo, row + 6);
+    const cs::Shape s = cs::shape(mo, from_);
+    for (int d = 0; d < 3; d++) row[9 + d] = s.axes[d];
+    row[12] = s.L;
+    row[13] = s.B;
+    row[14] = s.D;
+    row[15] = s.inclination * 180.0 / M_PI;
+    row[16] = mo.area;
+    row[17] = mo.volume;
+    row[18] = mo.nvertex;
+  }
+}
+
+double ComputeBloodlbCell::memory_usage()
+{
+  return (double) (xu_.capacity() + vu_.capacity() + centre_.capacity() + centre_loc_.capacity() +
+                   NCOLUMNS * ncell_) * sizeof(double) +
+      (double) (mom_.capacity() + mom_loc_.capacity()) * sizeof(cs::Moments);
+}
