@@ -5,13 +5,17 @@
    are taken about the centre, not the origin, because unwrapped positions grow without bound
    under shear and raw moments about the origin would cancel badly. A triangle (an angle) is
    counted by the rank owning its middle atom, with the other two vertices at their closest
-   images, as in fix bloodlb/cell.
+   images, as in fix bloodlb/cell; but the ghosts' positions are sent again (forward comm)
+   with the image shifts of the current box: the compute is usually evaluated at the end of a
+   step, after fix deform has tilted the box, when LAMMPS's ghosts still carry the tilt of the
+   step's start, and a triangle across the sheared boundary would be off by one step's slide.
 ------------------------------------------------------------------------- */
 
 #include "compute_bloodlb_cell.h"
 
 #include "atom.h"
 #include "atom_vec.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "group.h"
@@ -51,6 +55,7 @@ ComputeBloodlbCell::ComputeBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
   if (ncell_ < 1)
     p.fail(fmt::format("group '{}' has no atom with a molecule ID > 0 (no cell)", arg[1]));
 
+  comm_forward = 3;
   array_flag = 1;
   size_array_rows = ncell_;
   size_array_cols = NCOLUMNS;
@@ -143,6 +148,13 @@ void ComputeBloodlbCell::compute_array()
       for (int d = 1; d < 7; d++) c[d] /= c[0];
   }
 
+  // ghosts at the images of the current box
+  const int nall = nlocal + atom->nghost;
+  xg_.resize(3 * (size_t) nall);
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++) xg_[3 * i + d] = x[i][d];
+  comm->forward_comm_compute(this);
+
   // (2) moments about the centres
   mom_loc_.assign(ncell_, cs::Moments());
   mom_.resize(ncell_);
@@ -169,9 +181,9 @@ void ComputeBloodlbCell::compute_array()
       b = domain->closest_image(i, b);
       double p[3][3];
       for (int d = 0; d < 3; d++) {
-        p[0][d] = r[d] + (x[a][d] - x[i][d]);
+        p[0][d] = r[d] + (xg_[3 * a + d] - xg_[3 * i + d]);
         p[1][d] = r[d];
-        p[2][d] = r[d] + (x[b][d] - x[i][d]);
+        p[2][d] = r[d] + (xg_[3 * b + d] - xg_[3 * i + d]);
       }
       mo.add_triangle(p[0], p[1], p[2]);
     }
@@ -212,9 +224,37 @@ void ComputeBloodlbCell::compute_array()
   }
 }
 
+// as AtomVec::pack_comm: the image shift from the box as it is now
+int ComputeBloodlbCell::pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc)
+{
+  double dx = 0.0, dy = 0.0, dz = 0.0;
+  if (pbc_flag) {
+    dx = pbc[0] * domain->xprd;
+    dy = pbc[1] * domain->yprd;
+    dz = pbc[2] * domain->zprd;
+    if (domain->triclinic) {
+      dx += pbc[5] * domain->xy + pbc[4] * domain->xz;
+      dy += pbc[3] * domain->yz;
+    }
+  }
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    const double *p = &xg_[3 * list[k]];
+    buf[m++] = p[0] + dx;
+    buf[m++] = p[1] + dy;
+    buf[m++] = p[2] + dz;
+  }
+  return m;
+}
+
+void ComputeBloodlbCell::unpack_forward_comm(int n, int first, double *buf)
+{
+  std::copy(buf, buf + 3 * n, &xg_[3 * (size_t) first]);
+}
+
 double ComputeBloodlbCell::memory_usage()
 {
-  return (double) (xu_.capacity() + vu_.capacity() + centre_.capacity() + centre_loc_.capacity() +
+  return (double) (xu_.capacity() + vu_.capacity() + xg_.capacity() + centre_.capacity() + centre_loc_.capacity() +
                    NCOLUMNS * ncell_) * sizeof(double) +
       (double) (mom_.capacity() + mom_loc_.capacity()) * sizeof(cs::Moments);
 }

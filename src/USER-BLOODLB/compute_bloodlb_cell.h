@@ -27,6 +27,8 @@ class ComputeBloodlbCell : public Compute {
   ~ComputeBloodlbCell() override;
   void init() override;
   void compute_array() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
 
   // atom i's velocity consistent with its unwrapped position: fix deform remap v shifts v by
@@ -40,6 +42,8 @@ class ComputeBloodlbCell : public Compute {
   int ncell_;                              // rows: molecule IDs 1..ncell_
   bloodlb::cell_shape::ShapeFrom from_;
   std::vector<double> xu_, vu_;            // per owned atom, unwrapped (3 each)
+  std::vector<double> xg_;                 // per owned + ghost atom: x with ghosts' images
+                                           // shifted by the current box (3 each)
   std::vector<double> centre_loc_, centre_;    // per cell: mass, m x (3), m v (3)
   std::vector<bloodlb::cell_shape::Moments> mom_loc_, mom_;
 
