@@ -5,7 +5,12 @@ in its own frame: the axes, D = (a - b)/(a + b) and the inclination carry no dis
 error at all (round-off only). The volume is a b c times the unit polyhedron's (affine map);
 every column also agrees with an independent numpy evaluation; the values reach thermo and
 fix ave/time. shape volume: same D and inclination, axes all scaled by one factor rho with
-r_in <= rho < 1 (r_in the unit polyhedron's inradius)."""
+r_in <= rho < 1 (r_in the unit polyhedron's inradius). A mesh without the symmetry (the
+icosphere's vertices moved at random over the sphere) has second moments (1/3) 1 + E, and
+stretched by A = R diag(a, b, c) its moments differ from the exact ones by A E A^T: by Weyl's
+inequality every eigenvalue a_k^2/3 is off by at most a^2 |E|, which bounds the axes, L, B and
+D; by Davis-Kahan the inclination is off by at most asin(a^2 |E| / (gap - a^2 |E|)), gap the
+exact (a^2 - b^2)/3."""
 import numpy as np
 
 from celltest import (Checks, compute_lines, ellipsoid, header, icosphere, observe, parse_args,
@@ -67,4 +72,29 @@ ck.check(np.ptp(rho) < 1e-12 and r_in <= rho.min() and rho.max() < 1,
 ck.check(np.abs(Q[:, 14] - R[:, 14]).max() < 1e-12 and np.abs(Q[:, 15] - R[:, 15]).max() < 1e-10
          and np.abs(Q[:, 16:] - R[:, 16:]).max() < 1e-12,
          "shape volume: same D, inclination, area and volume as shape vertices")
+
+# the bound for a mesh without symmetry
+rng = np.random.default_rng(3)
+xp = unit + rng.normal(0, 0.03, unit.shape)
+xp /= np.linalg.norm(xp, axis=1)[:, None]
+r0 = xp - xp.mean(0)
+E = np.linalg.norm(r0.T @ r0 / len(xp) - np.eye(3) / 3, 2)
+ABC, DEG = (4.0, 2.5, 1.5), 30.0
+write_data(f"{a.workdir}/perturbed.data", [dict(x=ellipsoid(xp, ABC, DEG, (1.0, 0.5, 15.5)), tri=tri)], BOX)
+run_lammps(a.lmp, a.workdir, header("perturbed.data") + compute_lines(out="perturbed.txt") + "run 0\n",
+           "perturbed")
+r = read_ave_time(f"{a.workdir}/perturbed.txt")[0]
+eps = ABC[0] ** 2 * E    # bound on every eigenvalue's error
+lam = r[9:12] ** 2 / 3
+ok_axes = np.all(np.abs(lam - np.array(ABC) ** 2 / 3) <= eps)
+Lr = np.sqrt(3 * (ABC[0] ** 2 / 3 + np.array([-eps, eps])))
+Br = np.sqrt(3 * (ABC[1] ** 2 / 3 + np.array([-eps, eps])))
+Dlo, Dhi = (Lr[0] - Br[1]) / (Lr[0] + Br[1]), (Lr[1] - Br[0]) / (Lr[1] + Br[0])
+gap = (ABC[0] ** 2 - ABC[1] ** 2) / 3
+dth = np.degrees(np.arcsin(min(1.0, eps / (gap - eps))))
+D0 = (ABC[0] - ABC[1]) / (ABC[0] + ABC[1])
+ck.check(ok_axes and Lr[0] <= r[12] <= Lr[1] and Br[0] <= r[13] <= Br[1] and Dlo <= r[14] <= Dhi
+         and abs(r[15] - DEG) <= dth and abs(r[14] - D0) > 1e-6,
+         f"perturbed mesh (|E| = {E:.2e}): D {r[14]:.6f} in [{Dlo:.6f}, {Dhi:.6f}] (exact {D0:.6f}), "
+         f"inclination {r[15]:.4f} within {dth:.3f} deg of {DEG}, axes {r[9:12]} within the Weyl bound")
 ck.finish()

@@ -38,7 +38,8 @@ def script(name):
           f"dump vb all bloodlb/vtp {EVERY} {name}_b.*.vtp\n"
           f"dump ref all custom {EVERY} {name}.*.dump id mol xu yu zu vx vy vz fx fy fz ix iy iz\n"
           "dump_modify ref sort id format float %.17g\n"
-          f"thermo_style custom step c_c[1][18] c_c[2][18]\nthermo_modify format float %.17g\n"
+          f"thermo_style custom step c_c[1][18] c_c[2][18] {' '.join(f'c_c[1][{j}]' for j in range(1, 19))}\n"
+          "thermo_modify format float %.17g\n"
           f"thermo {EVERY}\nrun {STEPS}\n")
     return s
 
@@ -70,6 +71,7 @@ def parse_vtp(path):
     return root, arrays
 
 
+runs = {}
 for nproc in (1, 2):
     name = f"np{nproc}"
     s = script(name)
@@ -77,6 +79,7 @@ for nproc in (1, 2):
         s = s.replace("boundary p p p", "boundary p p p\nprocessors 2 1 1")
     out = run_lammps(a.lmp, a.workdir, s, name, np_=nproc)
     t = thermo(out)[0]
+    runs[nproc] = t
     for step in range(0, STEPS + 1, EVERY):
         ref = read_dump(f"{a.workdir}/{name}.{step}.dump")
         n = len(ref["id"])
@@ -128,6 +131,11 @@ for nproc in (1, 2):
     ds = [(float(d.get("timestep")), d.get("file")) for d in pvd.iter("DataSet")]
     ck.check(ds == [(st * DT, f"{name}_a.{st}.vtp") for st in range(0, STEPS + 1, EVERY)],
              f"{name}: {name}_a.pvd lists {[f for _, f in ds]} with their times")
+
+# the compute during the sheared run: 1 and 2 ranks agree (trajectories part at round-off)
+dev = max(np.abs(runs[2][f"c_c[1][{j}]"] - runs[1][f"c_c[1][{j}]"]).max() /
+          max(np.abs(runs[1][f"c_c[1][{j}]"]).max(), 1e-3) for j in range(1, 19))
+ck.check(dev < 1e-9, f"cell 1 under shear, every column at steps 0-{STEPS}: 2 ranks vs 1 to {dev:.1e}")
 
 # cost: the compute evaluated every step through thermo against thermo without it, in LAMMPS's
 # own timer (Output section); membrane force sections for comparison. Logged, not asserted.
