@@ -126,10 +126,16 @@ void ComputeBloodlbCell::compute_array()
   // (1) centres
   xu_.resize(3 * (size_t) nlocal);
   vu_.resize(3 * (size_t) nlocal);
-  centre_loc_.assign(7 * (size_t) ncell_, 0.0);
-  centre_.resize(7 * (size_t) ncell_);
+  // the last entry counts atoms with molecule IDs above the rows: init refuses a changed
+  // count, this only makes sure the rows are never overrun
+  centre_loc_.assign(7 * (size_t) ncell_ + 1, 0.0);
+  centre_.resize(7 * (size_t) ncell_ + 1);
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || mol[i] <= 0) continue;
+    if (mol[i] > ncell_) {
+      centre_loc_[7 * (size_t) ncell_] += 1.0;
+      continue;
+    }
     double *p = &xu_[3 * i], *u = &vu_[3 * i];
     domain->unmap(x[i], atom->image[i], p);
     unwrapped_velocity(lmp, i, u);
@@ -141,7 +147,11 @@ void ComputeBloodlbCell::compute_array()
       c[4 + d] += m * u[d];
     }
   }
-  MPI_Allreduce(centre_loc_.data(), centre_.data(), 7 * ncell_, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(centre_loc_.data(), centre_.data(), 7 * ncell_ + 1, MPI_DOUBLE, MPI_SUM, world);
+  if (centre_[7 * (size_t) ncell_] > 0.0)
+    error->all(FLERR, "Compute bloodlb/cell: {:.0f} atoms of group '{}' have molecule IDs above "
+                      "{}, the largest when the compute was defined: redefine the compute",
+               centre_[7 * (size_t) ncell_], group->names[igroup], ncell_);
   for (int k = 0; k < ncell_; k++) {
     double *c = &centre_[7 * k];
     if (c[0] > 0.0)
@@ -158,6 +168,21 @@ void ComputeBloodlbCell::compute_array()
   // (2) moments about the centres
   mom_loc_.assign(ncell_, cs::Moments());
   mom_.resize(ncell_);
+  // a vertex's own closest image is nearer than half the box's smallest periodic width; a
+  // found image farther away means the own one is not a ghost here
+  double cut2 = INFINITY;
+  {
+    const double A[3] = {domain->xprd, 0.0, 0.0}, B[3] = {domain->xy, domain->yprd, 0.0},
+                 C[3] = {domain->xz, domain->yz, domain->zprd};
+    auto cross_norm = [](const double *u, const double *v) {
+      return std::sqrt(std::pow(u[1] * v[2] - u[2] * v[1], 2) + std::pow(u[2] * v[0] - u[0] * v[2], 2) +
+                       std::pow(u[0] * v[1] - u[1] * v[0], 2));
+    };
+    const double vol = domain->xprd * domain->yprd * domain->zprd;
+    const double width[3] = {vol / cross_norm(B, C), vol / cross_norm(A, C), vol / cross_norm(A, B)};
+    for (int d = 0; d < 3; d++)
+      if (domain->periodicity[d]) cut2 = std::min(cut2, 0.25 * width[d] * width[d]);
+  }
   int missing = 0;
   tagint miss = 0;    // middle atom of the first triangle with a missing atom
   const tagint *tag = atom->tag;
@@ -179,11 +204,18 @@ void ComputeBloodlbCell::compute_array()
       }
       a = domain->closest_image(i, a);
       b = domain->closest_image(i, b);
-      double p[3][3];
+      double p[3][3], da = 0.0, db = 0.0;
       for (int d = 0; d < 3; d++) {
         p[0][d] = r[d] + (xg_[3 * a + d] - xg_[3 * i + d]);
         p[1][d] = r[d];
         p[2][d] = r[d] + (xg_[3 * b + d] - xg_[3 * i + d]);
+        da += (p[0][d] - r[d]) * (p[0][d] - r[d]);
+        db += (p[2][d] - r[d]) * (p[2][d] - r[d]);
+      }
+      // another image of the vertex, not its own
+      if (da > cut2 || db > cut2) {
+        if (!missing++) miss = tag[i];
+        continue;
       }
       mo.add_triangle(p[0], p[1], p[2]);
     }

@@ -1,6 +1,6 @@
 """Every bad argument of compute bloodlb/cell and dump bloodlb/vtp ends the run with one LAMMPS
 ERROR line naming it; so do an atom style without molecules or angles, a group without cells,
-a ghost cutoff too short for the triangles (on 2 ranks), a cell count changed after the compute
+a ghost cutoff too short for the triangles (on 1 and 2 ranks), a cell count changed after the compute
 was defined, and a dump file that cannot be opened."""
 from celltest import Checks, ellipsoid, header, icosphere, parse_args, write_data
 
@@ -50,6 +50,10 @@ line = ck.error(a.lmp, a.workdir, short.replace("read_data", "processors 2 1 1\n
                 "at step 0", np_=2)
 # "ERROR: ", not "ERROR on proc N": error->all on every rank after the reduction
 ck.check(bool(line) and line.startswith("ERROR: Compute bloodlb/cell: "), "ghost_cutoff: error->all")
+# 1 rank: the vertex across the periodic boundary is there, but as the owned atom a box length
+# away, not as the ghost image next to the triangle
+ck.error(a.lmp, a.workdir, short, "ghost_cutoff_1rank",
+         "triangles have a vertex missing on the rank of their middle atom at step 0")
 ck.error(a.lmp, a.workdir, BASE + D + " no/such/dir/c.*.vtp\nrun 0\n", "dump_no_dir_2ranks",
          "ERROR: Dump bloodlb/vtp: cannot open file", np_=2)
 ck.finish()
