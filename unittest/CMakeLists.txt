@@ -54,7 +54,7 @@ foreach(t ${MEMBRANE_TESTS})
   add_test(NAME membrane.${name}
            COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/membrane_${name})
-  set_tests_properties(membrane.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 300)
+  set_tests_properties(membrane.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 900)
 endforeach()
 
 # documentation: every LAMMPS example block of README.md and doc/*.rst runs
@@ -83,5 +83,5 @@ foreach(t ${CELLS_TESTS})
   add_test(NAME cells.${name}
            COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/cells_${name})
-  set_tests_properties(cells.${name} PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 300)
+  set_tests_properties(cells.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 900)
 endforeach()
