@@ -5,7 +5,8 @@ Extraction: Markdown fences tagged ```lammps in README.md, and `.. code-block:: 
 so an example the extractor misses fails the test instead of going untested.
 
 Each block is run whole, as one input, a few steps, in a scratch directory holding the mesh tool's
-642-vertex cell (rbc642.mol) and a link to potentials/. A block is usually a fragment, so what it
+642-vertex cell (rbc642.mol), the mesh tool's `--n 4` cell as rbc.mol (the name the docs use)
+and a link to potentials/. A block is usually a fragment, so what it
 leaves out and needs is added around it, by these rules and nothing else:
   * before it: its own set-up commands (units, atom_style, boundary, ...) if it creates no box;
     `units micro` and `atom_style bloodlb/membrane` unless it sets them; a periodic
@@ -14,7 +15,8 @@ leaves out and needs is added around it, by these rules and nothing else:
   * after its create_box (or the added box): one cell (molecule rbc, type 1) if it uses a membrane
     style or fix and places none itself; 20 point particles of the last atom type (in a slab
     clear of the cell) if it names a group it does not define; each such group (type 1 for a
-    membrane group -- of fix bloodlb/cell or after `membrane` -- otherwise the particles);
+    membrane group -- of fix bloodlb/cell, compute bloodlb/cell, dump bloodlb/vtp or after
+    `membrane` -- otherwise the particles);
     `comm_modify cutoff 3.0` unless set; a fluid `fix <id> all bloodlb/fluid dx 0.5 viscosity 1.2`
     (timestep 0.01) for each `fluid <id>` it names and does not define;
   * after it: `mass t 1.0` for each atom type it leaves unset; with a cell, the membrane styles and
@@ -105,6 +107,7 @@ def type_set(spec, n):
 SETUP = {"units", "atom_style", "dimension", "boundary", "processors", "atom_modify", "newton"}
 MEMBRANE = {"bond_style", "angle_style", "dihedral_style", "bond_coeff", "angle_coeff", "dihedral_coeff"}
 MEMBRANE_FIXES = {"bloodlb/cell", "bloodlb/morse"}
+MEMBRANE_OUTPUT = {"bloodlb/cell", "bloodlb/vtp"}    # compute and dump styles of membrane groups
 STYLES = [("bond", "wlc/pow", "mu0 6.3e-3 temp 310 x0 0.4545 m 2"), ("angle", "bloodlb/area", "kd 6.3e-3"),
           ("dihedral", "bloodlb/bending", "kc 2.4e-4")]
 BOX = ("region box prism 0 16 0 16 0 12 0 0 0\n"
@@ -139,6 +142,7 @@ def complete(text):
     # groups the block uses but does not define
     defined = {c[1] for c in cmds if c[0] == "group"} | {"all"}
     membrane = {c[1] for c in cmds if c[0] == "fix" and c[3] == "bloodlb/cell"}
+    membrane |= {c[2] for c in cmds if c[0] in ("compute", "dump") and len(c) > 3 and c[3] in MEMBRANE_OUTPUT}
     membrane |= {c[i + 1] for c in cmds for i, w in enumerate(c[:-1]) if w == "membrane"}
     used = [c[2] for c in cmds if c[0] in ("fix", "compute", "dump") and len(c) > 2]
     used += sorted(membrane)
@@ -228,8 +232,9 @@ def main():
     scratch = os.path.join(a.workdir, "run")
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
-    subprocess.run([a.rbc_mesh, "--n", "8", "--out", os.path.join(scratch, "rbc642.mol")], check=True,
-                   stdout=subprocess.DEVNULL)
+    for n, mol in (("8", "rbc642.mol"), ("4", "rbc.mol")):
+        subprocess.run([a.rbc_mesh, "--n", n, "--out", os.path.join(scratch, mol)], check=True,
+                       stdout=subprocess.DEVNULL)
     os.symlink(os.path.join(ROOT, "potentials"), os.path.join(scratch, "potentials"))
     for src, ln, text in blocks:
         name = f"{os.path.basename(src).split('.')[0]}_{ln}"
