@@ -664,9 +664,11 @@ TEST(Indicator, IncrementalEqualsFromScratch)
     inc.update(cs.view());
     Indicator fresh(g);
     fresh.compute(cs.view());
-    ASSERT_TRUE(std::equal(inc.cell(), inc.cell() + g.size, fresh.cell())) << "step " << step;
+    ASSERT_EQ(inc.grid().size, (std::size_t) 64 * 88 * 48);
+    ASSERT_TRUE(std::equal(inc.cell(), inc.cell() + inc.grid().size, fresh.cell())) << "step " << step;
     for (int i = 0; i < 4; ++i) EXPECT_EQ(inc.count(10 + i), fresh.count(10 + i));
     EXPECT_EQ(inc.count(11) == 0, step == 3);
+    EXPECT_EQ(inc.ncells(), step == 3 ? 3 : 4);    // a cell that left is forgotten
     // move (cell 10 drifts down across y = 0, into the Lees-Edwards image), turn slightly and
     // deform: an affine stretch and a random displacement of every vertex
     for (int i = 0; i < 4; ++i) {
