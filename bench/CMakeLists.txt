@@ -25,3 +25,10 @@ if(Python3_FOUND AND TARGET lmp)
     COMMENT "Fluid benchmark: bloodlb/fluid vs lb/fluid vs copy bandwidth")
   add_dependencies(bench copy_bandwidth lmp)
 endif()
+
+# Cost of the inside/outside indicator (core/indicator.h) per cell and for the paper's box; run
+# by hand (build/indicator_bench), numbers in doc/viscosity_contrast.rst.
+add_executable(indicator_bench indicator_bench.cpp)
+target_link_libraries(indicator_bench PRIVATE bloodlb_core)
+target_compile_options(indicator_bench PRIVATE -O3 ${BLOODLB_ARCH_FLAGS})
+set_target_properties(indicator_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

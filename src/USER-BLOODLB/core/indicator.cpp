@@ -13,7 +13,8 @@ constexpr int FIX_BITS = 20;
 constexpr double FIX_SCALE = double(1 << FIX_BITS);
 // A cell's frame may span at most 2^10 lattice spacings: fixed-point differences then stay
 // below 2^30 and the 2x2 determinants below 2^61, exact in int64.
-constexpr double MAX_EXTENT = 1024.0;
+constexpr int64_t MAX_EXTENT = (int64_t) 1 << (10 + FIX_BITS);
+constexpr double MAX_COORD = 1099511627776.0;    // 2^40 lattice spacings: fixed point fits int64
 
 long floordiv(long a, long n)
 {
@@ -22,18 +23,27 @@ long floordiv(long a, long n)
   return q;
 }
 
-// Orientation of q against the directed edge a->b in the (y, z) plane, with q perturbed to
-// (qy + e, qz + e^2): never zero for an edge of nonzero projected length, and antisymmetric in
-// (a, b), so the two triangles sharing an edge always agree.
-inline int edge_sign(int64_t ay, int64_t az, int64_t by, int64_t bz, int64_t qy, int64_t qz, int64_t &w)
-{
-  w = (by - ay) * (qz - az) - (bz - az) * (qy - ay);
-  if (w > 0) return 1;
-  if (w < 0) return -1;
-  // d/de of the determinant is -(bz - az), the e^2 term (by - ay)
-  if (bz != az) return bz > az ? -1 : 1;
-  return by > ay ? 1 : (by < ay ? -1 : 0);
-}
+// One directed edge a->b of a triangle projected on the (y, z) plane. Its edge function at q,
+// w = (by - ay)(qz - az) - (bz - az)(qy - ay), is exact in int64; when q is on the edge's line,
+// q is taken perturbed to (qy + e, qz + e^2), which decides by the edge's direction alone
+// (d/de of w is -(bz - az), the e^2 term by - ay). The tie sign is antisymmetric in (a, b), so
+// the two triangles sharing an edge always agree, and it is nonzero unless a and b project to
+// one point (then the triangle has no projected area and is skipped).
+struct Edge {
+  int64_t ay, az, dy, dz;
+  int tie;
+  Edge(int64_t ay_, int64_t az_, int64_t by, int64_t bz) : ay(ay_), az(az_), dy(by - ay_), dz(bz - az_)
+  {
+    const int sz = (dz > 0) - (dz < 0), sy = (dy > 0) - (dy < 0);    // no branches: signs are random
+    tie = sz != 0 ? -sz : sy;
+  }
+  int64_t w(int64_t qy, int64_t qz) const { return dy * (qz - az) - dz * (qy - ay); }
+  static int sign(int64_t w, int tie)
+  {
+    const int s = (w > 0) - (w < 0);
+    return s != 0 ? s : tie;
+  }
+};
 
 void check_grid(const IndicatorGrid &g)
 {
@@ -117,14 +127,17 @@ void Indicator::collect(const CellMeshes &m)
   if (m.nv < 0 || m.nt < 0) throw std::invalid_argument("Indicator: negative vertex or triangle count");
   if (m.nt > 0 && (!m.x || !m.tri || !m.tri_cell))
     throw std::invalid_argument("Indicator: null vertex, triangle or cell-ID array");
-  u_.resize(3 * (std::size_t) m.nv);
+  // Fixed point once per vertex, in one global frame: only differences within a cell enter the
+  // determinants, so their size is bounded by the cell's extent, not by its position.
+  P_.resize(3 * (std::size_t) m.nv);
   const double inv = 1.0 / grid_.dx;
   for (int v = 0; v < m.nv; ++v)
     for (int d = 0; d < 3; ++d) {
-      const double x = m.x[3 * v + d];
-      if (!std::isfinite(x))
-        throw std::invalid_argument("Indicator: vertex " + std::to_string(v) + " has a non-finite coordinate");
-      u_[3 * v + d] = (x - grid_.origin[d]) * inv;
+      const double u = (m.x[3 * v + d] - grid_.origin[d]) * inv;
+      if (!(std::fabs(u) < MAX_COORD))
+        throw std::invalid_argument("Indicator: vertex " + std::to_string(v) +
+                                    " has a non-finite coordinate or one beyond 2^40 lattice spacings");
+      P_[3 * v + d] = (int64_t) std::floor(u * FIX_SCALE + 0.5);
     }
   for (auto &c : cells_) {
     c.second.tris.clear();
@@ -157,8 +170,7 @@ void Indicator::update(const CellMeshes &m)
     // clear the previous runs where this cell still holds the node
     for (const Run &r : c.runs) {
       int *p = cell_.data() + r.start;
-      for (int i = 0; i < r.len; ++i)
-        if (p[i] == id) p[i] = -1;
+      for (int i = 0; i < r.len; ++i) p[i] = p[i] == id ? -1 : p[i];    // a select: vectorises
     }
     if (!c.seen) {
       it = cells_.erase(it);
@@ -183,24 +195,25 @@ void Indicator::runs_of(int id, const std::vector<int> &tris, const int *tri, st
   const IndicatorGrid &g = grid_;
 
   // the cell's frame: integer base B at its lower corner
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
   for (int t : tris)
     for (int k = 0; k < 3; ++k) {
-      const double *u = &u_[3 * (std::size_t) tri[3 * t + k]];
+      const int64_t *q = &P_[3 * (std::size_t) tri[3 * t + k]];
       for (int d = 0; d < 3; ++d) {
-        lo[d] = std::min(lo[d], u[d]);
-        hi[d] = std::max(hi[d], u[d]);
+        lo[d] = std::min(lo[d], q[d]);
+        hi[d] = std::max(hi[d], q[d]);
       }
     }
   long B[3];
+  int64_t BF[3];
   for (int d = 0; d < 3; ++d) {
-    if (hi[d] - lo[d] >= MAX_EXTENT - 2)
+    if (hi[d] - lo[d] >= MAX_EXTENT - (3 << FIX_BITS))
       throw std::invalid_argument("Indicator: cell " + std::to_string(id) +
-                                  " spans more than 1022 lattice spacings (vertices unwrapped per cell?)");
-    B[d] = (long) std::floor(lo[d]);
+                                  " spans more than 1020 lattice spacings (vertices unwrapped per cell?)");
+    B[d] = (long) (lo[d] >> FIX_BITS);    // floor, also below zero
+    BF[d] = (int64_t) B[d] << FIX_BITS;
   }
-  // one row more than the box needs: rounding to fixed point may move a vertex up onto it
-  const int ny = (int) std::floor(hi[1] - B[1]) + 2, nz = (int) std::floor(hi[2] - B[2]) + 2;
+  const int ny = (int) ((hi[1] - BF[1]) >> FIX_BITS) + 1, nz = (int) ((hi[2] - BF[2]) >> FIX_BITS) + 1;
 
   // rows of the frame that land in this block, and their Lees-Edwards shift
   const double s = g.le_offset / g.dx;
@@ -231,50 +244,54 @@ void Indicator::runs_of(int id, const std::vector<int> &tris, const int *tri, st
   }
   if (!any_y || !any_z) return;
 
-  // crossings of every triangle with the rows of its (y, z) box
-  cross_.clear();
+  // crossings of every triangle with the rows of its (y, z) box; the test is branch-free (a
+  // hit is a coin toss per row, which a branch would mispredict) and every row's candidate is
+  // written, the count advancing only on a hit
+  std::size_t nc = 0;
   for (int t : tris) {
-    int64_t P[3][3];
-    for (int k = 0; k < 3; ++k) {
-      const double *u = &u_[3 * (std::size_t) tri[3 * t + k]];
-      for (int d = 0; d < 3; ++d) P[k][d] = (int64_t) std::llround((u[d] - (double) B[d]) * FIX_SCALE);
-    }
-    int64_t A;
-    edge_sign(P[0][1], P[0][2], P[1][1], P[1][2], P[2][1], P[2][2], A);
-    if (A == 0) continue;    // parallel to x: the perturbed rows miss it
-    const int want = A > 0 ? 1 : -1;
-    const int64_t ymin = std::min({P[0][1], P[1][1], P[2][1]}), ymax = std::max({P[0][1], P[1][1], P[2][1]});
-    const int64_t zmin = std::min({P[0][2], P[1][2], P[2][2]}), zmax = std::max({P[0][2], P[1][2], P[2][2]});
+    const int64_t *p0 = &P_[3 * (std::size_t) tri[3 * t]], *p1 = &P_[3 * (std::size_t) tri[3 * t + 1]],
+                  *p2 = &P_[3 * (std::size_t) tri[3 * t + 2]];
+    // rows in the triangle's (y, z) box first: most small triangles hold none
+    const int64_t ymin = std::min(std::min(p0[1], p1[1]), p2[1]) - BF[1], ymax = std::max(std::max(p0[1], p1[1]), p2[1]) - BF[1];
+    const int64_t zmin = std::min(std::min(p0[2], p1[2]), p2[2]) - BF[2], zmax = std::max(std::max(p0[2], p1[2]), p2[2]) - BF[2];
     const int y0 = (int) ((ymin + (1 << FIX_BITS) - 1) >> FIX_BITS), y1 = (int) (ymax >> FIX_BITS);
     const int z0 = (int) ((zmin + (1 << FIX_BITS) - 1) >> FIX_BITS), z1 = (int) (zmax >> FIX_BITS);
+    if (y1 < y0 || z1 < z0) continue;
+    const Edge e0(p1[1], p1[2], p2[1], p2[2]), e1(p2[1], p2[2], p0[1], p0[2]), e2(p0[1], p0[2], p1[1], p1[2]);
+    const int64_t A = e2.w(p2[1], p2[2]);    // twice the projected area, = outward n_x
+    if (A == 0) continue;                    // parallel to x: the perturbed rows miss it
+    const int want = A > 0 ? 1 : -1;
+    const std::size_t need = nc + (std::size_t) (y1 - y0 + 1) * (std::size_t) (z1 - z0 + 1);
+    if (cross_.size() < need) cross_.resize(2 * need);
+    const double x0 = (double) (p0[0] - BF[0]), dx1 = (double) (p1[0] - p0[0]), dx2 = (double) (p2[0] - p0[0]);
+    const double invA = 1.0 / (double) A;
     for (int z = z0; z <= z1; ++z) {
       if (zrow_[z] < 0) continue;
-      const int64_t qz = (int64_t) z << FIX_BITS;
+      const int64_t qz = BF[2] + ((int64_t) z << FIX_BITS);
       for (int y = y0; y <= y1; ++y) {
-        if (yrow_[y] < 0) continue;
-        const int64_t qy = (int64_t) y << FIX_BITS;
-        int64_t w0, w1, w2;    // w_k: twice the area of the sub-triangle opposite vertex k
-        if (edge_sign(P[1][1], P[1][2], P[2][1], P[2][2], qy, qz, w0) != want) continue;
-        if (edge_sign(P[2][1], P[2][2], P[0][1], P[0][2], qy, qz, w1) != want) continue;
-        if (edge_sign(P[0][1], P[0][2], P[1][1], P[1][2], qy, qz, w2) != want) continue;
-        (void) w0;
-        const double x = (double) P[0][0] + ((double) w1 * (double) (P[1][0] - P[0][0]) +
-                                             (double) w2 * (double) (P[2][0] - P[0][0])) / (double) A;
-        // outward normal n_x = A: A > 0 leaves the cell going +x
-        cross_.push_back({x, y + ny * z, -want});
+        const int64_t qy = BF[1] + ((int64_t) y << FIX_BITS);
+        // w_k: twice the area of the sub-triangle opposite vertex k (barycentric weights x A)
+        const int64_t w0 = e0.w(qy, qz), w1 = e1.w(qy, qz), w2 = e2.w(qy, qz);
+        const bool hit = (Edge::sign(w0, e0.tie) == want) & (Edge::sign(w1, e1.tie) == want) &
+                         (Edge::sign(w2, e2.tie) == want) & (yrow_[y] >= 0);
+        Crossing &c = cross_[nc];
+        c.x = x0 + ((double) w1 * dx1 + (double) w2 * dx2) * invA;
+        c.row = y + ny * z;
+        c.sign = -want;    // n_x = A > 0: the row leaves the cell going +x
+        nc += hit;
       }
     }
   }
-  if (cross_.empty()) return;
+  if (nc == 0) return;
 
   // bucket by row, then sort each row's few crossings along x
   const int nrows = ny * nz;
   rowcount_.assign(nrows + 1, 0);
-  for (const Crossing &c : cross_) ++rowcount_[c.row + 1];
+  for (std::size_t i = 0; i < nc; ++i) ++rowcount_[cross_[i].row + 1];
   for (int r = 0; r < nrows; ++r) rowcount_[r + 1] += rowcount_[r];
-  sorted_.resize(cross_.size());
+  if (sorted_.size() < nc) sorted_.resize(nc);
   cursor_.assign(rowcount_.begin(), rowcount_.end() - 1);
-  for (const Crossing &c : cross_) sorted_[cursor_[c.row]++] = c;
+  for (std::size_t i = 0; i < nc; ++i) sorted_[cursor_[cross_[i].row]++] = cross_[i];
 
   const int Nx = g.global[0];
   for (int r = 0; r < nrows; ++r) {

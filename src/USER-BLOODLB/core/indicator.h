@@ -124,7 +124,7 @@ class Indicator {
   std::vector<int> cell_;
   std::unordered_map<int, CellState> cells_;
   // scratch kept between updates
-  std::vector<double> u_;    // vertices in lattice units
+  std::vector<int64_t> P_;    // vertices in fixed point (2^-20 lattice spacings)
   std::vector<Crossing> cross_, sorted_;
   std::vector<int> rowcount_, cursor_;
   std::vector<int> yrow_, zrow_;    // per row of the cell frame: block-local j / k, or -1
