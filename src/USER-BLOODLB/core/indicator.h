@@ -18,20 +18,21 @@
 // nonzero are inside: the nonzero winding rule, so orientation does not matter and a slightly
 // tangled mesh still gives its winding-number interior.
 //
-// Leak-free by construction: vertex coordinates are rounded to a fixed-point grid of 2^-20
-// lattice spacings relative to the cell's frame, so the point-in-projected-triangle test is
-// exact integer arithmetic, and a row through a vertex or along an edge is resolved by a
-// symbolic perturbation of the row to (Y + e, Z + e^2): every row then meets a closed mesh an
-// even number of times, with consistent signs, and no node can be filled between unpaired
-// crossings. A node exactly on the surface (within rounding of the crossing's x) counts as
-// inside iff the node moved by +0 in x is: crossings bound half-open intervals [entry, exit).
-// The indicator is exact for the rounded mesh (vertices moved by <= 2^-21 dx).
+// Leak-free by construction: vertex coordinates are rounded once to fixed point (2^-20 lattice
+// spacings), so the point-in-projected-triangle test is exact int64 arithmetic (a cell may span
+// up to 1020 spacings), and a row through a vertex or along an edge is resolved by a symbolic
+// perturbation of the row to (Y + e, Z + e^2): every row then meets a closed mesh in crossings
+// whose signs sum to zero, and no node is filled from an unpaired crossing or skipped between a
+// pair. Crossings bound half-open intervals [entry, exit) along x, so a node exactly on the
+// surface goes one defined way. The result is exact for the rounded mesh (vertices moved by at
+// most 2^-21 dx); an open surface throws.
 //
-// Cost per cell: O(T r + R + W): T triangles, r ~ 1-4 rows per triangle's (y, z) box,
-// R rows crossing the cell (~ its projected area / dx^2), W node writes (clearing the cell's
-// previous runs and writing the new ones, contiguous runs along x; ~ 2 x the cell's volume in
-// nodes, at memset speed). Nothing scales with the lattice: rows outside this rank's block are
-// skipped before any triangle test. Measured costs: doc/viscosity_contrast.rst.
+// Cost per cell: O(T r + R + W): T triangles, r rows per triangle's (y, z) box (1.3 on average
+// for 613 vertices at 8.7 dx), R rows crossing the cell (~ its projected area / dx^2), W node
+// writes (clearing the cell's previous runs and writing the new ones: ~ 2 x the cell's volume in
+// nodes, in contiguous runs along x). Nothing scales with the lattice: rows outside this rank's block
+// are skipped before any triangle test, so blocks split along y or z share the work and blocks
+// split along x do not. Measured costs: doc/viscosity_contrast.rst.
 //
 // Use from the fluid (one Indicator per rank, built with the fluid block's layout so that its
 // array is indexed like the populations): each step after the cells move, update() with every
@@ -99,7 +100,8 @@ class Indicator {
     return grid_.base + (std::size_t) i + grid_.sy * (std::size_t) j + grid_.sz * (std::size_t) k;
   }
   int cell_at(int i, int j, int k) const { return cell_[index(i, j, k)]; }
-  // Nodes of this block inside cell id (0 if unknown): with dx^3, its flagged volume here.
+  // Nodes of this block inside cell id (0 if unknown): with dx^3, its flagged volume here;
+  // summed over ranks, the leak check against the cell's mesh volume.
   long count(int id) const;
   int ncells() const { return (int) cells_.size(); }
 
