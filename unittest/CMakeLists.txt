@@ -11,9 +11,10 @@ gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
 # Debian's python3 (with python3-numpy), not whatever python3 comes first on PATH
 set(BLOODLB_PYTHON /usr/bin/python3 CACHE FILEPATH "python3 with numpy for the test drivers")
 # The drivers' helpers are python/bloodlb.py (launcher with the MPI environment, output readers,
-# Checks), with tools/ behind it; PY_ENV is every python test's environment.
+# Checks), with tools/ behind it, and the test groups' helpers (lbtest, mbtest, morsetest,
+# celltest); PY_ENV is every python test's environment.
 set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-set(PY_ENV "${MPI_ENV};PYTHONPATH=${PROJECT_SOURCE_DIR}/python")
+set(PY_ENV "${MPI_ENV};PYTHONPATH=${PROJECT_SOURCE_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/fluid:${CMAKE_CURRENT_SOURCE_DIR}/membrane:${CMAKE_CURRENT_SOURCE_DIR}/np:${CMAKE_CURRENT_SOURCE_DIR}/cells")
 file(GLOB FLUID_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fluid/test_*.py)
 foreach(t ${FLUID_TESTS})
   get_filename_component(name ${t} NAME_WE)

@@ -4,13 +4,9 @@ with matching image flags), an independent numpy evaluation of every observable,
 output readers."""
 import argparse
 import os
-import sys
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "fluid"))
-sys.path.insert(0, os.path.join(HERE, "..", "membrane"))
 from lbtest import Checks, run_lammps, thermo  # noqa: E402,F401
 
 NCOL = 19

@@ -10,12 +10,10 @@ once each way), and their volume from the written points equals compute bloodlb/
 import os
 import re
 import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "membrane"))
 from celltest import Checks, parse_args, run_lammps, thermo  # noqa: E402
 from mbtest import cell_input, read_dump  # noqa: E402
 

@@ -12,9 +12,7 @@ import concurrent.futures as cf
 import os
 import re
 import subprocess
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "membrane"))
 from mbtest import Checks, cell_input, make_mesh, parse_args  # noqa: E402
 
 a = parse_args()

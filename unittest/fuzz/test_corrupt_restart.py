@@ -5,10 +5,7 @@ byte in the values, or in the marker that ends them, is one ERROR naming the sty
 ranks; the untouched file reads back and runs."""
 import os
 import struct
-import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "membrane"))
 from mbtest import Checks, cell_input, make_mesh, parse_args, run_lammps  # noqa: E402
 
 a = parse_args()

@@ -7,16 +7,12 @@ round-off of the tilt, which fix deform recomputes from the restarted run's firs
 import os
 import signal
 import subprocess
-import sys
 import time
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "fluid"))
 from lbtest import Checks, read_vti, run_lammps, write_atoms_data  # noqa: E402
 
-sys.path.insert(0, os.path.join(HERE, "..", "membrane"))
 from mbtest import parse_args  # noqa: E402
 
 a = parse_args()

@@ -1,9 +1,7 @@
 """Every bad argument of fix bloodlb/np and compute msd/nonaffine ends the run with a LAMMPS ERROR
 line that names it."""
 import os
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
 from lbtest import HEADER, Checks, box, parse_args, run_lammps  # noqa: E402
 
 a = parse_args()

@@ -5,9 +5,7 @@ the job hung), a per-atom radius of 0 (NaN positions). Every run has a timeout, 
 the test instead of blocking the suite. The order of fix bloodlb/np and the fluid does not matter."""
 import os
 import subprocess
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fluid"))
 from lbtest import HEADER, Checks, box, parse_args, run_lammps, thermo  # noqa: E402
 
 a = parse_args()

@@ -9,9 +9,7 @@ import argparse
 import os
 import re
 import subprocess
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "membrane"))
 from mbtest import Checks, molecule_counts  # noqa: E402
 
 ap = argparse.ArgumentParser()
