@@ -73,3 +73,16 @@ foreach(t ${FUZZ_TESTS})
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
   set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 600)
 endforeach()
+
+# cells in flow (fix bloodlb/ibm): each driver builds its cell with the mesh tool at test time
+file(GLOB CELLS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cells/test_*.py)
+foreach(t ${CELLS_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  string(REPLACE "test_" "" name ${name})
+  add_test(NAME cells.${name}
+           COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/cells_${name})
+  # mbtest.py (cells from the mesh tool) is the membrane tests' helper
+  set_tests_properties(cells.${name} PROPERTIES
+                       ENVIRONMENT "${PY_ENV}:${CMAKE_CURRENT_SOURCE_DIR}/membrane" TIMEOUT 300)
+endforeach()

@@ -1,0 +1,190 @@
+/* ----------------------------------------------------------------------
+   BloodLB: fix bloodlb/ibm -- immersed-boundary coupling of membrane vertices to the fluid.
+
+   Each step, in initial_integrate (the timing of fix bloodlb/np two-way):
+     - the force on each vertex, atom->f as the previous step left it (after every pair, bond,
+       angle, dihedral style and every fix's post_force, whatever the order of the fixes), is
+       spread into the fluid with the trilinear weights of the interpolation (its adjoint), and
+       acts in this step's collision (Guo forcing, in fix bloodlb/fluid's end_of_step);
+     - the vertex moves with the fluid velocity interpolated at it, x += u(x) dt, where u is the
+       fluid's velocity field of the current state, u = (sum f c + F/2)/rho.
+   The weights of a point sum to one, so the fluid receives exactly the sum of the vertex forces:
+   internal membrane forces put no momentum into it.
+------------------------------------------------------------------------- */
+
+#include "fix_bloodlb_ibm.h"
+
+#include "bloodlb_args.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_bloodlb_fluid.h"
+#include "group.h"
+#include "modify.h"
+#include "update.h"
+
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixBloodlbIBM::FixBloodlbIBM(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), fluid_(nullptr), maxmove_(0.1)
+{
+  time_integrate = 1;
+  using namespace bloodlb_args;
+  Parser p(error, "Fix bloodlb/ibm");
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const char *key = arg[iarg];
+    p.need(iarg, narg, arg, 1);
+    const char *val = arg[iarg + 1];
+    if (strcmp(key, "fluid") == 0)
+      fluid_id_ = val;
+    else if (strcmp(key, "maxmove") == 0)
+      maxmove_ = p.real(key, val, between(0.0, 1.0, true, false), "(a fraction of the lattice spacing)");
+    else
+      p.unknown(key, {"fluid", "maxmove"});
+  }
+  if (fluid_id_.empty()) error->all(FLERR, "Fix bloodlb/ibm: missing 'fluid <fix-ID>' of a fix bloodlb/fluid");
+}
+
+int FixBloodlbIBM::setmask()
+{
+  return INITIAL_INTEGRATE;
+}
+
+void FixBloodlbIBM::init()
+{
+  const int ifix = modify->find_fix(fluid_id_);
+  if (ifix < 0) error->all(FLERR, "Fix bloodlb/ibm: fluid fix '{}' does not exist", fluid_id_);
+  if (strcmp(modify->fix[ifix]->style, "bloodlb/fluid") != 0)
+    error->all(FLERR, "Fix bloodlb/ibm: fix '{}' is a {}, not a bloodlb/fluid", fluid_id_,
+               modify->fix[ifix]->style);
+  fluid_ = dynamic_cast<FixBloodlbFluid *>(modify->fix[ifix]);
+  fluid_->require_velocity_remap(groupbit, "Fix bloodlb/ibm");
+  check_integrators();
+  // two layers of halo: vertices may stray up to half the skin beyond their sub-domain
+  fluid_->request_velocity_field(2, "Fix bloodlb/ibm");
+  fluid_->request_force_field("Fix bloodlb/ibm");
+}
+
+// LAMMPS only warns about atoms integrated twice; here a second integrator would move the
+// vertices off the fluid's velocity, so it is an error.
+void FixBloodlbIBM::check_integrators() const
+{
+  for (int k = 0; k < modify->nfix; ++k) {
+    const Fix *f = modify->fix[k];
+    if (f == this || !f->time_integrate) continue;
+    int mine = 0, any = 0;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if ((atom->mask[i] & groupbit) && (atom->mask[i] & f->groupbit)) mine = 1;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+    if (any)
+      error->all(FLERR, "Fix bloodlb/ibm: fix {} ({}) also integrates atoms of group {}; fix bloodlb/ibm is "
+                        "the integrator of its vertices (they move with the fluid): remove the other "
+                        "integrator from them", f->id, f->style, group->names[igroup]);
+  }
+}
+
+namespace {
+enum Bad { NONE = 0, POSITION = 1, FORCE = 2, OUTSIDE = 3, MOVE = 4 };
+bool finite3(const double *v)
+{
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+}    // namespace
+
+// The vertex of lowest atom ID with a non-finite position or force, outside the fluid field of
+// its rank, or about to move more than maxmove dx: reduced over ranks, so every rank stops
+// with the same message.
+void FixBloodlbIBM::check_vertices()
+{
+  double **x = atom->x, **f = atom->f;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt, lim = maxmove_ * fluid_->units().dx;
+  long long bad = LLONG_MAX;
+  int bad_i = -1, bad_kind = NONE;
+  double bad_move = 0.0;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit) || (long long) tag[i] >= bad) continue;
+    int kind = NONE;
+    double u[3], move = 0.0;
+    if (!finite3(x[i]))
+      kind = POSITION;
+    else if (!finite3(f[i]))
+      kind = FORCE;
+    else if (!fluid_->velocity_at(x[i], u))
+      kind = OUTSIDE;
+    else {
+      move = dt * std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      if (!(move <= lim)) kind = MOVE;
+    }
+    if (kind != NONE) {
+      bad = tag[i];
+      bad_i = i;
+      bad_kind = kind;
+      bad_move = move;
+    }
+  }
+  long long first = LLONG_MAX;
+  MPI_Allreduce(&bad, &first, 1, MPI_LONG_LONG, MPI_MIN, world);
+  if (first == LLONG_MAX) return;
+  // the owner of that vertex tells the others what is wrong with it
+  double info[6] = {0, 0, 0, 0, 0, 0}, all[6];
+  if (bad == first) {
+    info[0] = bad_kind;
+    info[1] = atom->molecule_flag ? (double) atom->molecule[bad_i] : 0.0;
+    info[2] = bad_move;
+    const double *v = bad_kind == FORCE ? f[bad_i] : x[bad_i];
+    for (int d = 0; d < 3; ++d) info[3 + d] = v[d];
+  }
+  MPI_Allreduce(info, all, 6, MPI_DOUBLE, MPI_SUM, world);
+  const long long mol = (long long) all[1];
+  const bigint step = update->ntimestep;
+  switch ((int) all[0]) {
+    case POSITION:
+      error->all(FLERR, "Fix bloodlb/ibm: vertex {} of cell {} has a non-finite position ({}, {}, {}) at step {}: "
+                        "the membrane has blown up; use a smaller timestep, a lower shear rate (capillary "
+                        "number) or softer membrane moduli", first, mol, all[3], all[4], all[5], step);
+    case FORCE:
+      error->all(FLERR, "Fix bloodlb/ibm: vertex {} of cell {} has a non-finite force ({}, {}, {}) at step {}: "
+                        "use a smaller timestep, a lower shear rate (capillary number) or softer membrane "
+                        "moduli, and check the cell's mesh and coefficients", first, mol, all[3], all[4], all[5],
+                 step);
+    case OUTSIDE:
+      error->all(FLERR, "Fix bloodlb/ibm: vertex {} of cell {} at ({}, {}, {}) is outside the fluid velocity field "
+                        "of its rank at step {}; re-neighbour more often (neigh_modify every 1 check yes) or use "
+                        "a smaller skin", first, mol, all[3], all[4], all[5], step);
+    default:
+      error->all(FLERR, "Fix bloodlb/ibm: vertex {} of cell {} would move {:.4g} = {:.3g} lattice spacings in one "
+                        "step at step {} (maxmove {}): the membrane is not resolved in time and is becoming "
+                        "unstable; use a smaller timestep, a lower shear rate (capillary number) or softer "
+                        "membrane moduli", first, mol, all[2], all[2] / fluid_->units().dx, step, maxmove_);
+  }
+}
+
+void FixBloodlbIBM::initial_integrate(int /*vflag*/)
+{
+  check_vertices();
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const int *mask = atom->mask;
+  const double dt = update->dt;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    double u[3];
+    // both inside the field: check_vertices asked the same question of the same point
+    fluid_->velocity_at(x[i], u);
+    fluid_->spread_force(x[i], f[i]);
+    for (int d = 0; d < 3; ++d) {
+      v[i][d] = u[d];    // for output and for fix deform's remap v across the sheared boundary
+      x[i][d] += u[d] * dt;
+    }
+  }
+}
