@@ -46,7 +46,7 @@ FixBloodlbIBM::FixBloodlbIBM(LAMMPS *lmp, int narg, char **arg) :
     if (strcmp(key, "fluid") == 0)
       fluid_id_ = val;
     else if (strcmp(key, "maxmove") == 0)
-      maxmove_ = p.real(key, val, between(0.0, 1.0, true, false), "(a fraction of the lattice spacing)");
+      maxmove_ = p.real(key, val, between(0.0, 1.0, true, false), "as a fraction of the lattice spacing");
     else
       p.unknown(key, {"fluid", "maxmove"});
   }
@@ -99,9 +99,9 @@ bool finite3(const double *v)
 }
 }    // namespace
 
-// The vertex of lowest atom ID with a non-finite position or force, outside the fluid field of
-// its rank, or about to move more than maxmove dx: reduced over ranks, so every rank stops
-// with the same message.
+// A vertex with a non-finite position or force or outside the fluid field of its rank (the
+// lowest such atom ID), else the one about to move farthest if that is more than maxmove dx:
+// reduced over ranks, so every rank stops with the same message.
 void FixBloodlbIBM::check_vertices()
 {
   double **x = atom->x, **f = atom->f;
@@ -110,12 +110,15 @@ void FixBloodlbIBM::check_vertices()
   const int nlocal = atom->nlocal;
   const double dt = update->dt, lim = maxmove_ * fluid_->units().dx;
   long long bad = LLONG_MAX;
-  int bad_i = -1, bad_kind = NONE;
-  double bad_move = 0.0;
+  int bad_i = -1, bad_kind = NONE, far_i = -1;
+  struct {
+    double move;
+    int rank;
+  } far = {-1.0, comm->me}, farall;
   for (int i = 0; i < nlocal; ++i) {
-    if (!(mask[i] & groupbit) || (long long) tag[i] >= bad) continue;
+    if (!(mask[i] & groupbit)) continue;
     int kind = NONE;
-    double u[3], move = 0.0;
+    double u[3];
     if (!finite3(x[i]))
       kind = POSITION;
     else if (!finite3(f[i]))
@@ -123,29 +126,43 @@ void FixBloodlbIBM::check_vertices()
     else if (!fluid_->velocity_at(x[i], u))
       kind = OUTSIDE;
     else {
-      move = dt * std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      if (!(move <= lim)) kind = MOVE;
+      const double move = dt * std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      if (!std::isfinite(move))
+        kind = MOVE;    // a non-finite fluid velocity: the fluid fix reports its node itself
+      else if (move > far.move) {
+        far.move = move;
+        far_i = i;
+      }
     }
-    if (kind != NONE) {
+    if (kind != NONE && (long long) tag[i] < bad) {
       bad = tag[i];
       bad_i = i;
       bad_kind = kind;
-      bad_move = move;
     }
   }
   long long first = LLONG_MAX;
   MPI_Allreduce(&bad, &first, 1, MPI_LONG_LONG, MPI_MIN, world);
-  if (first == LLONG_MAX) return;
-  // the owner of that vertex tells the others what is wrong with it
   double info[6] = {0, 0, 0, 0, 0, 0}, all[6];
-  if (bad == first) {
+  const bool by_move = first == LLONG_MAX;
+  if (by_move) {
+    MPI_Allreduce(&far, &farall, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+    if (!(farall.move > lim)) return;
+    if (farall.rank == comm->me) {
+      bad_i = far_i;
+      bad_kind = MOVE;
+    }
+  }
+  // the owner of that vertex tells the others what is wrong with it
+  if (by_move ? farall.rank == comm->me : bad == first) {
     info[0] = bad_kind;
     info[1] = atom->molecule_flag ? (double) atom->molecule[bad_i] : 0.0;
-    info[2] = bad_move;
+    info[2] = (double) tag[bad_i];
     const double *v = bad_kind == FORCE ? f[bad_i] : x[bad_i];
     for (int d = 0; d < 3; ++d) info[3 + d] = v[d];
   }
   MPI_Allreduce(info, all, 6, MPI_DOUBLE, MPI_SUM, world);
+  if (by_move) first = (long long) all[2];
+  const double move = by_move ? farall.move : NAN;
   const long long mol = (long long) all[1];
   const bigint step = update->ntimestep;
   switch ((int) all[0]) {
@@ -166,7 +183,7 @@ void FixBloodlbIBM::check_vertices()
       error->all(FLERR, "Fix bloodlb/ibm: vertex {} of cell {} would move {:.4g} = {:.3g} lattice spacings in one "
                         "step at step {} (maxmove {}): the membrane is not resolved in time and is becoming "
                         "unstable; use a smaller timestep, a lower shear rate (capillary number) or softer "
-                        "membrane moduli", first, mol, all[2], all[2] / fluid_->units().dx, step, maxmove_);
+                        "membrane moduli", first, mol, move, move / fluid_->units().dx, step, maxmove_);
   }
 }
 

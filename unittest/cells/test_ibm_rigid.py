@@ -56,7 +56,7 @@ ck.check(abs(omega / (-GDOT / 2) - 1) <= 0.02, f"spin omega_z / (-gamma_dot/2) =
 # velocities, gamma_dot R / 2 for a tracer, is gone, to O(Ca)
 rigid = np.stack([-omega * r[:, 1], omega * r[:, 0], np.zeros(len(r))], axis=1)
 resid = np.sqrt(np.mean(np.sum((w - rigid) ** 2, axis=1))) / (GDOT * R)
-ck.check(resid <= 0.02, f"rms non-rigid vertex velocity {resid:.2e} of gamma_dot R (a tracer: ~0.3; 2%)")
+ck.check(resid <= 0.02, f"rms non-rigid vertex velocity {resid:.2e} of gamma_dot R (a tracer: about 0.4; 2%)")
 want = np.array([GDOT * xc[1], 0.0, 0.0])
 err = np.abs(vc - want).max() / (GDOT * R)
 ck.check(err <= 0.01, f"centre velocity {vc} at y_c = {xc[1]:.4f} against (gamma_dot y_c, 0, 0) = {want}: "
