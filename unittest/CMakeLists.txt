@@ -75,8 +75,8 @@ foreach(t ${FUZZ_TESTS})
   set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 600)
 endforeach()
 
-# cell output: compute bloodlb/cell, dump bloodlb/vtp (cells written by the drivers or made
-# with the mesh tool)
+# cells: fix bloodlb/ibm (cells in flow), compute bloodlb/cell, dump bloodlb/vtp (cells written
+# by the drivers or made with the mesh tool at test time)
 file(GLOB CELLS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cells/test_*.py)
 foreach(t ${CELLS_TESTS})
   get_filename_component(name ${t} NAME_WE)
