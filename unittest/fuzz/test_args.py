@@ -27,6 +27,7 @@ BAD = {
     "nonneg": BAD_REAL + ["-1"],
     "unit": BAD_REAL + ["0", "1"],    # (0, 1)
     "frac": BAD_REAL + ["1", "-0.1"],                # [0, 1)
+    "frac1": BAD_REAL + ["0", "1.5"],                # (0, 1]
     "gt1": BAD_REAL + ["1", "0.5"],
     "deg": BAD_REAL + ["-180", "181"],        # (-180, 180]
     "int1": ["0", "-1", "1.5", "2x", "99999999999", "abc"],
@@ -49,6 +50,7 @@ timestep 1.0
 """
 NP_SCENE = FLUID_SCENE + "fix fl all bloodlb/fluid dx 1.0 tau 1.0\n"
 MEMBRANE_SCENE = cell_input(mol)
+IBM_SCENE = MEMBRANE_SCENE + "timestep 0.01\nfix fl all bloodlb/fluid dx 0.5 viscosity 1.2 density 1.0\n"
 MORSE_SCENE = (cell_input(mol, terms=(), half=6.0).replace("create_box 1 box", "create_box 2 box")
                + """mass 2 1.0
 create_atoms 2 single 5.5 5.5 5.5 units box
@@ -98,7 +100,15 @@ STYLES = [
         ("lmax", [("2.5", "pos", "lmax")]),
         ("implicit", [("yes", "word", "implicit")]),
         ("np", [("np", "id", "np")]),
+        ("inside", [("error", "word", "inside")]),
     ], {"membrane", "De", "beta", "r0"}, None),
+    ("fix bloodlb/ibm", IBM_SCENE, "fix ibm all bloodlb/ibm", [
+        ("fluid", [("fl", "id", "fluid")]),
+        ("maxmove", [("0.2", "frac1", "maxmove")]),
+    ], {"fluid"}, None),
+    ("compute bloodlb/cell", MEMBRANE_SCENE, "compute shape all bloodlb/cell", [
+        ("shape", [("vertices", "word", "shape")]),
+    ], set(), None),
     ("fix bloodlb/cell", MEMBRANE_SCENE, "fix cell all bloodlb/cell", [
         ("ka", [("4.9e-1", "nonneg", "ka")]),
         ("kv", [("9.0e1", "nonneg", "kv")]),
