@@ -20,6 +20,8 @@
 
 #include "fix_bloodlb_morse.h"
 
+#include "bloodlb_surface.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -50,8 +52,8 @@ using namespace FixConst;
 namespace ms = bloodlb::morse;
 
 FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), mgroupbit_(0), implicit_(true), move_inside_(false), lmax_user_(0.0), lmax_(0.0), npfix_(nullptr),
-    list_(nullptr), fm_(nullptr), nmax_(0), energy_(0.0), reduced_energy_(0.0), energy_reduced_(false), stats_reduced_(false),
+    Fix(lmp, narg, arg), mgroupbit_(0), implicit_(true), move_inside_(false), lmax_user_(0.0), npfix_(nullptr),
+    list_(nullptr), surf_(nullptr), energy_(0.0), reduced_energy_(0.0), energy_reduced_(false), stats_reduced_(false),
     kappa_(0.0), close_warned_(false), inside_warned_(false)
 {
   morse_.De = morse_.beta = morse_.r0 = -1.0;
@@ -100,11 +102,12 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
   comm_reverse = 3;
   for (int k = 0; k < 6; ++k) stats_[k] = reduced_[k] = 0.0;
   dmin_run_ = morse_.r0;
+  surf_ = new BloodlbSurface(lmp, "Fix bloodlb/morse", "r0");
 }
 
 FixBloodlbMorse::~FixBloodlbMorse()
 {
-  memory->destroy(fm_);
+  delete surf_;
 }
 
 int FixBloodlbMorse::setmask()
@@ -151,30 +154,12 @@ void FixBloodlbMorse::init()
     error->all(FLERR, "Fix bloodlb/morse: 'implicit yes' needs the fix bloodlb/np moving the NPs (none is "
                       "defined): define it, or use 'implicit no'");
 
-  build_triangles();
+  surf_->build(mgroupbit_, mgroup_id_, lmax_user_);
   check_inside();
 
   // the neighbour list: all membrane atoms that can be a vertex of a triangle within r0
-  const double skin = neighbor->skin;
-  const double cut = morse_.r0 + lmax_ + skin;
-  const double cutghost = force->pair ? std::max(force->pair->cutforce + skin, comm->cutghostuser)
-                                      : comm->cutghostuser;
-  if (cut > cutghost)
-    error->all(FLERR, "Fix bloodlb/morse: r0 + lmax + skin = {:.6g} exceeds the ghost atom cutoff {:.6g}: use "
-                      "comm_modify cutoff {:.6g} or larger", cut, cutghost, cut);
-  // one image per membrane atom in each NP's list (see compute)
-  const double *prd = domain->prd;
-  double wmin = std::min(prd[0], prd[1]);
-  if (domain->dimension == 3) wmin = std::min(wmin, prd[2]);
-  if (domain->triclinic) {
-    const double *h = domain->h;    // smallest distance between opposite faces of the prism
-    wmin = std::min({h[0] * h[1] * h[2] / std::sqrt(h[1] * h[1] * h[2] * h[2] + h[5] * h[5] * h[2] * h[2] +
-                                                    (h[5] * h[3] - h[1] * h[4]) * (h[5] * h[3] - h[1] * h[4])),
-                     h[1] * h[2] / std::sqrt(h[2] * h[2] + h[3] * h[3]), h[2]});
-  }
-  if (2.0 * cut >= wmin)
-    error->all(FLERR, "Fix bloodlb/morse: the box ({:.6g} between opposite faces) must be wider than twice "
-                      "r0 + lmax + skin = {:.6g}", wmin, cut);
+  const double cut = morse_.r0 + surf_->lmax + neighbor->skin;
+  surf_->check_cutoff(cut);
   const int irequest = neighbor->request(this, instance_me);
   neighbor->requests[irequest]->pair = 0;
   neighbor->requests[irequest]->fix = 1;
@@ -189,75 +174,6 @@ void FixBloodlbMorse::init_list(int, NeighList *ptr)
   list_ = ptr;
 }
 
-// every rank gathers the triangles whose middle atom it owns, by atom IDs, and all ranks sort
-// the union so that triangle indices (and with them the order of every sum) do not depend on
-// the processor grid
-void FixBloodlbMorse::build_triangles()
-{
-  const int nlocal = atom->nlocal;
-  const tagint *tag = atom->tag;
-  std::vector<tagint> mine;
-  for (int i = 0; i < nlocal; ++i) {
-    if (!(atom->mask[i] & mgroupbit_)) continue;
-    for (int m = 0; m < atom->num_angle[i]; ++m) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      mine.push_back(atom->angle_atom1[i][m]);
-      mine.push_back(tag[i]);
-      mine.push_back(atom->angle_atom3[i][m]);
-    }
-  }
-  int n = (int) mine.size();
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  int total = 0;
-  for (int p = 0; p < comm->nprocs; ++p) {
-    displs[p] = total;
-    total += counts[p];
-  }
-  std::vector<tagint> all(total);
-  MPI_Allgatherv(mine.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(), MPI_LMP_TAGINT, world);
-  std::vector<std::array<tagint, 3>> t(total / 3);
-  for (int k = 0; k < total / 3; ++k) t[k] = {all[3 * k], all[3 * k + 1], all[3 * k + 2]};
-  std::sort(t.begin(), t.end());
-  tri_.resize(total);
-  for (int k = 0; k < total / 3; ++k)
-    for (int v = 0; v < 3; ++v) tri_[3 * k + v] = t[k][v];
-  if (total == 0 && comm->me == 0)
-    error->warning(FLERR, "Fix bloodlb/morse: the membrane group '{}' has no triangles (angles)", mgroup_id_);
-
-  // incidence: triangles of each atom ID
-  tagint maxtag = 0;
-  for (tagint a : tri_) maxtag = std::max(maxtag, a);
-  inc_off_.assign(maxtag + 2, 0);
-  for (tagint a : tri_) inc_off_[a + 1]++;
-  for (tagint a = 0; a <= maxtag; ++a) inc_off_[a + 1] += inc_off_[a];
-  inc_.assign(tri_.size(), 0);
-  std::vector<int> fill(inc_off_.begin(), inc_off_.end() - 1);
-  for (int k = 0; k < (int) tri_.size(); ++k) inc_[fill[tri_[k]]++] = k / 3;
-
-  // lmax: given, or 1.5 times the longest rest edge (x0 is never wrapped)
-  lmax_ = lmax_user_;
-  if (lmax_ == 0.0) {
-    double lmax = 0.0;
-    if (atom->x0_flag) {
-      std::vector<double> x0(3 * (maxtag + 1), 0.0), x0all(x0.size(), 0.0);
-      for (int i = 0; i < nlocal; ++i)
-        if ((atom->mask[i] & mgroupbit_) && tag[i] <= maxtag)
-          for (int d = 0; d < 3; ++d) x0[3 * tag[i] + d] = atom->x0[i][d];
-      MPI_Allreduce(x0.data(), x0all.data(), (int) x0.size(), MPI_DOUBLE, MPI_SUM, world);
-      for (std::size_t k = 0; k < tri_.size(); k += 3)
-        for (int e = 0; e < 3; ++e) {
-          const double *a = &x0all[3 * tri_[k + e]], *b = &x0all[3 * tri_[k + (e + 1) % 3]];
-          lmax = std::max(lmax, bloodlb::vec3::distance(a, b));
-        }
-    }
-    if (!(lmax > 0.0))
-      error->all(FLERR, "Fix bloodlb/morse: no rest edge lengths (reference positions x0) to set the "
-                        "neighbour cutoff from: give 'lmax <length>'");
-    lmax_ = 1.5 * lmax;
-  }
-}
-
 // No NP may start inside a cell: the Morse force only acts within r0 of the membrane, so an NP
 // deeper inside would stay there unseen. Each rank gathers every cell's unwrapped vertices (once
 // per run), and tests its own NPs, at the image of each closest to the cell's centre, with the
@@ -266,7 +182,8 @@ void FixBloodlbMorse::build_triangles()
 // how many and the first few.
 void FixBloodlbMorse::check_inside()
 {
-  const tagint maxtag = (tagint) inc_off_.size() - 2;
+  const std::vector<tagint> &tri_ = surf_->tri;
+  const tagint maxtag = surf_->maxtag();
   if (maxtag <= 0) return;
   if (maxtag > INT_MAX / 3)
     error->all(FLERR, "Fix bloodlb/morse: membrane atom IDs up to {} are too large for the inside check", maxtag);
@@ -421,7 +338,7 @@ void FixBloodlbMorse::setup(int vflag)
                       "timestep < {:.4g})", update->dt, kappa0, 2.0 * update->dt / kappa0);
   if (comm->me == 0)
     utils::logmesg(lmp, "Fix bloodlb/morse: {} triangles, neighbour cutoff r0 + lmax = {:.6g} + {:.6g}; "
-                        "stiffness dt * mobility * U''(r0) = {:.4g} ({})\n", tri_.size() / 3, morse_.r0, lmax_,
+                        "stiffness dt * mobility * U''(r0) = {:.4g} ({})\n", surf_->tri.size() / 3, morse_.r0, surf_->lmax,
                    kappa_, implicit_ ? "implicit: backward-Euler force" : "explicit");
   dmin_run_ = morse_.r0;
   compute(vflag, false);
@@ -442,52 +359,17 @@ void FixBloodlbMorse::min_post_force(int vflag)
   compute(vflag, true);
 }
 
-// the search assumes no edge is longer than lmax: check the triangles whose middle atom is owned
-void FixBloodlbMorse::check_edges()
-{
-  double **x = atom->x;
-  const tagint *tag = atom->tag;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & mgroupbit_)) continue;
-    for (int m = 0; m < atom->num_angle[i]; ++m) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      const tagint ta[2] = {atom->angle_atom1[i][m], atom->angle_atom3[i][m]};
-      int v[3] = {-1, i, -1};
-      for (int k = 0; k < 2; ++k) {
-        const int j = atom->map(ta[k]);
-        if (j < 0)
-          error->one(FLERR, "Fix bloodlb/morse: atom {} of a triangle of atom {} is missing on this rank at step "
-                            "{} (increase comm_modify cutoff)", ta[k], tag[i], update->ntimestep);
-        v[2 * k] = domain->closest_image(i, j);
-      }
-      for (int e = 0; e < 3; ++e) {
-        const double *a = x[v[e]], *b = x[v[(e + 1) % 3]];
-        const double l = bloodlb::vec3::distance(a, b);
-        if (l > lmax_)
-          error->one(FLERR, "Fix bloodlb/morse: a triangle edge of atom {} is {:.6g} long at step {}, more than "
-                            "lmax = {:.6g}, so NPs near it could be missed: give a larger 'lmax'", tag[i], l,
-                     update->ntimestep, lmax_);
-      }
-    }
-  }
-}
-
 void FixBloodlbMorse::compute(int vflag, bool minimize)
 {
   v_init(vflag);
-  check_edges();
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  if (atom->nmax > nmax_) {
-    memory->destroy(fm_);
-    nmax_ = atom->nmax;
-    memory->create(fm_, nmax_, 3, "bloodlb/morse:fm");
-  }
-  for (int i = 0; i < nall; ++i) fm_[i][0] = fm_[i][1] = fm_[i][2] = 0.0;
+  surf_->check_edges();
+  surf_->zero_forces();
+  double **fm = surf_->fm;
 
   double **x = atom->x;
   const int *mask = atom->mask;
   const tagint *tag = atom->tag, *molecule = atom->molecule;
-  const double rc = morse_.r0 + lmax_, rcsq = rc * rc;
+  const double rc = morse_.r0 + surf_->lmax;
   const double dt = update->dt;
   energy_ = 0.0;
   double ncontact = 0.0, ninside = 0.0, dmin = morse_.r0, fmax = 0.0;
@@ -499,61 +381,21 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
     ms::Closest c;
     int v[3];
   };
-  std::vector<int> cand, ctri;
   std::vector<Contact> best;
   const int inum = list_->inum;
   const int *ilist = list_->ilist, *numneigh = list_->numneigh;
   int **firstneigh = list_->firstneigh;
-  const tagint maxtag = (tagint) inc_off_.size() - 2;
-  // per NP: the image (local index) of each membrane atom within r0 + lmax, by atom ID, and per
-  // triangle how many of its vertices are in range. A triangle within r0 has all three vertices
-  // within r0 + lmax, and the neighbour list holds exactly their images closest to the NP
-  // (r0 + lmax + skin < half the box), so no atom->map() or closest_image() is needed.
-  if (stamp_ > INT_MAX - inum - 1) {
-    std::fill(vstamp_.begin(), vstamp_.end(), -1);
-    std::fill(tstamp_.begin(), tstamp_.end(), -1);
-    stamp_ = 0;
-  }
-  vstamp_.resize(maxtag + 1, -1);
-  vloc_.resize(maxtag + 1);
-  tstamp_.resize(tri_.size() / 3, -1);
-  tcount_.resize(tri_.size() / 3);
   for (int ii = 0; ii < inum; ++ii) {
     const int i = ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    cand.clear();
-    const int *jlist = firstneigh[i];
-    for (int jj = 0; jj < numneigh[i]; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      if (!(mask[j] & mgroupbit_) || tag[j] > maxtag) continue;
-      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-      if (dx * dx + dy * dy + dz * dz > rcsq) continue;
-      const tagint tj = tag[j];
-      if (vstamp_[tj] == stamp_)
-        error->one(FLERR, "Fix bloodlb/morse: two images of membrane atom {} are within r0 + lmax = {:.6g} of NP "
-                          "atom {}: the box is too small (or too tilted) for the cutoff", tj, rc, tag[i]);
-      vstamp_[tj] = stamp_;
-      vloc_[tj] = j;
-      for (int k = inc_off_[tj]; k < inc_off_[tj + 1]; ++k) {
-        const int t = inc_[k];
-        if (tstamp_[t] != stamp_) {
-          tstamp_[t] = stamp_;
-          tcount_[t] = 0;
-        }
-        if (++tcount_[t] == 3) cand.push_back(t);
-      }
-    }
-    stamp_++;
-    if (cand.empty()) continue;
-    std::sort(cand.begin(), cand.end());    // a fixed order whatever the processor grid
-    ctri.clear();
-    for (int t : cand)
-      for (int v = 0; v < 3; ++v) ctri.push_back(vloc_[tri_[3 * t + v]]);
+    if (surf_->near(i, firstneigh[i], numneigh[i], rc) == 0) continue;
+    const std::vector<int> &cand = surf_->candidates();
+    const std::vector<int> &ctri = surf_->candidate_vertices();
 
     // the closest triangle of each cell (ascending triangle index breaks ties: deterministic)
     best.clear();
     for (int t : cand) {
-      const int v[3] = {vloc_[tri_[3 * t]], vloc_[tri_[3 * t + 1]], vloc_[tri_[3 * t + 2]]};
+      const int v[3] = {surf_->vloc(t, 0), surf_->vloc(t, 1), surf_->vloc(t, 2)};
       const ms::Closest c = ms::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]);
       if (c.d >= morse_.r0) continue;
       const tagint cell = molecule[v[0]];
@@ -574,19 +416,10 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
       const double *n = b.c.n;
       const double fs = sign * e.force;
       for (int d = 0; d < 3; ++d) {
-        fm_[i][d] += fs * n[d];
-        for (int k = 0; k < 3; ++k) fm_[b.v[k]][d] -= b.c.w[k] * fs * n[d];
+        fm[i][d] += fs * n[d];
+        for (int k = 0; k < 3; ++k) fm[b.v[k]][d] -= b.c.w[k] * fs * n[d];
       }
-      if (vflag_global) {
-        // sum over the four points of x (x) F: the pair acts along p - c = d n
-        const double s = e.force * sd;
-        virial[0] += s * n[0] * n[0];
-        virial[1] += s * n[1] * n[1];
-        virial[2] += s * n[2] * n[2];
-        virial[3] += s * n[0] * n[1];
-        virial[4] += s * n[0] * n[2];
-        virial[5] += s * n[1] * n[2];
-      }
+      if (vflag_global) BloodlbSurface::virial_pair(virial, e.force, sd, n);
       ncontact += 1.0;
       dmin = std::min(dmin, sd);
       fmax = std::max(fmax, e.force);
@@ -620,9 +453,7 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   stats_[5] = ninside;
 
   comm->reverse_comm_fix(this);
-  double **f = atom->f;
-  for (int i = 0; i < nlocal; ++i)
-    for (int d = 0; d < 3; ++d) f[i][d] += fm_[i][d];
+  surf_->add_forces();
 }
 
 double FixBloodlbMorse::compute_scalar()
@@ -654,28 +485,15 @@ double FixBloodlbMorse::compute_vector(int n)
 
 int FixBloodlbMorse::pack_reverse_comm(int n, int first, double *buf)
 {
-  int m = 0;
-  for (int i = first; i < first + n; ++i) {
-    buf[m++] = fm_[i][0];
-    buf[m++] = fm_[i][1];
-    buf[m++] = fm_[i][2];
-  }
-  return m;
+  return surf_->pack_reverse(n, first, buf);
 }
 
 void FixBloodlbMorse::unpack_reverse_comm(int n, int *list, double *buf)
 {
-  int m = 0;
-  for (int i = 0; i < n; ++i) {
-    const int j = list[i];
-    fm_[j][0] += buf[m++];
-    fm_[j][1] += buf[m++];
-    fm_[j][2] += buf[m++];
-  }
+  surf_->unpack_reverse(n, list, buf);
 }
 
 double FixBloodlbMorse::memory_usage()
 {
-  return 3.0 * nmax_ * sizeof(double) + (tri_.capacity()) * sizeof(tagint) +
-      (inc_.capacity() + inc_off_.capacity()) * sizeof(int);
+  return surf_->memory_usage();
 }

@@ -44,21 +44,11 @@ class FixBloodlbMorse : public Fix {
   bloodlb::morse::Morse morse_;
   bool implicit_;
   bool move_inside_;    // 'inside move': NPs found inside a cell at init are moved out
-  double lmax_user_, lmax_;    // largest triangle edge the neighbour search allows
+  double lmax_user_;    // largest triangle edge the neighbour search allows (0: from x0)
   class FixBloodlbNP *npfix_;
   class NeighList *list_;
 
-  // the membrane's triangles (angles whose atoms are all in the membrane group), by atom IDs,
-  // sorted, identical on every rank; and for each atom ID the triangles it is a vertex of
-  std::vector<tagint> tri_;    // 3 per triangle
-  std::vector<int> inc_off_, inc_;
-
-  // per-NP scratch of the triangle search (stamped, never cleared)
-  std::vector<int> vstamp_, vloc_, tstamp_, tcount_;
-  int stamp_ = 0;
-
-  double **fm_;    // forces on owned and ghost atoms, reverse-communicated
-  int nmax_;
+  class BloodlbSurface *surf_;    // the triangles, their search, the forces on their vertices
 
   // this rank's share of the outputs, reduced on demand
   double energy_, reduced_energy_, stats_[6], reduced_[6];
@@ -67,8 +57,6 @@ class FixBloodlbMorse : public Fix {
   double kappa_;    // dt * largest NP mobility * U''(r0), global
   bool close_warned_, inside_warned_;
 
-  void build_triangles();
-  void check_edges();
   void check_inside();
   void compute(int vflag, bool minimize);
 };

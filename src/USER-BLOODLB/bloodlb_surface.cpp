@@ -1,0 +1,264 @@
+/* ----------------------------------------------------------------------
+   BloodLB: the cells' triangulated surfaces for the point-surface fixes (see the header).
+------------------------------------------------------------------------- */
+
+#include "bloodlb_surface.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "update.h"
+
+#include "vec3.h"
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+
+using namespace LAMMPS_NS;
+
+BloodlbSurface::BloodlbSurface(LAMMPS *lmp, const std::string &who, const std::string &cutname) :
+    Pointers(lmp), fm(nullptr), lmax(0.0), who_(who), cutname_(cutname), mgroupbit_(0), nmax_(0), stamp_(0)
+{
+}
+
+BloodlbSurface::~BloodlbSurface()
+{
+  memory->destroy(fm);
+}
+
+// every rank gathers the triangles whose middle atom it owns, by atom IDs, and all ranks sort
+// the union so that triangle indices (and with them the order of every sum) do not depend on
+// the processor grid
+void BloodlbSurface::build(int mgroupbit, const std::string &mgroup_id, double lmax_user)
+{
+  mgroupbit_ = mgroupbit;
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  std::vector<tagint> mine;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(atom->mask[i] & mgroupbit_)) continue;
+    for (int m = 0; m < atom->num_angle[i]; ++m) {
+      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
+      mine.push_back(atom->angle_atom1[i][m]);
+      mine.push_back(tag[i]);
+      mine.push_back(atom->angle_atom3[i][m]);
+    }
+  }
+  int n = (int) mine.size();
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int total = 0;
+  for (int p = 0; p < comm->nprocs; ++p) {
+    displs[p] = total;
+    total += counts[p];
+  }
+  std::vector<tagint> all(total);
+  MPI_Allgatherv(mine.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(), MPI_LMP_TAGINT, world);
+  std::vector<std::array<tagint, 3>> t(total / 3);
+  for (int k = 0; k < total / 3; ++k) t[k] = {all[3 * k], all[3 * k + 1], all[3 * k + 2]};
+  std::sort(t.begin(), t.end());
+  tri.resize(total);
+  for (int k = 0; k < total / 3; ++k)
+    for (int v = 0; v < 3; ++v) tri[3 * k + v] = t[k][v];
+  if (total == 0 && comm->me == 0)
+    error->warning(FLERR, "{}: the membrane group '{}' has no triangles (angles)", who_, mgroup_id);
+
+  // incidence: triangles of each atom ID
+  tagint mt = 0;
+  for (tagint a : tri) mt = std::max(mt, a);
+  inc_off.assign(mt + 2, 0);
+  for (tagint a : tri) inc_off[a + 1]++;
+  for (tagint a = 0; a <= mt; ++a) inc_off[a + 1] += inc_off[a];
+  inc.assign(tri.size(), 0);
+  std::vector<int> fill(inc_off.begin(), inc_off.end() - 1);
+  for (int k = 0; k < (int) tri.size(); ++k) inc[fill[tri[k]]++] = k / 3;
+
+  // lmax: given, or 1.5 times the longest rest edge (x0 is never wrapped)
+  lmax = lmax_user;
+  if (lmax == 0.0) {
+    double l = 0.0;
+    if (atom->x0_flag) {
+      std::vector<double> x0(3 * (mt + 1), 0.0), x0all(x0.size(), 0.0);
+      for (int i = 0; i < nlocal; ++i)
+        if ((atom->mask[i] & mgroupbit_) && tag[i] <= mt)
+          for (int d = 0; d < 3; ++d) x0[3 * tag[i] + d] = atom->x0[i][d];
+      MPI_Allreduce(x0.data(), x0all.data(), (int) x0.size(), MPI_DOUBLE, MPI_SUM, world);
+      for (std::size_t k = 0; k < tri.size(); k += 3)
+        for (int e = 0; e < 3; ++e) {
+          const double *a = &x0all[3 * tri[k + e]], *b = &x0all[3 * tri[k + (e + 1) % 3]];
+          l = std::max(l, bloodlb::vec3::distance(a, b));
+        }
+    }
+    if (!(l > 0.0))
+      error->all(FLERR, "{}: no rest edge lengths (reference positions x0) to set the neighbour cutoff from: "
+                        "give 'lmax <length>'", who_);
+    lmax = 1.5 * l;
+  }
+  stamp_ = 0;
+  vstamp_.assign(mt + 1, -1);
+  vloc_.assign(mt + 1, -1);
+  tstamp_.assign(tri.size() / 3, -1);
+  tcount_.assign(tri.size() / 3, 0);
+}
+
+void BloodlbSurface::check_cutoff(double cut)
+{
+  const double skin = neighbor->skin;
+  const std::string what = cutname_ + " + lmax + skin";
+  const double cutghost = force->pair ? std::max(force->pair->cutforce + skin, comm->cutghostuser)
+                                      : comm->cutghostuser;
+  if (cut > cutghost)
+    error->all(FLERR, "{}: {} = {:.6g} exceeds the ghost atom cutoff {:.6g}: use comm_modify cutoff {:.6g} or "
+                      "larger", who_, what, cut, cutghost, cut);
+  // one image per membrane atom in each point's list (see near)
+  const double *prd = domain->prd;
+  double wmin = std::min(prd[0], prd[1]);
+  if (domain->dimension == 3) wmin = std::min(wmin, prd[2]);
+  if (domain->triclinic) {
+    const double *h = domain->h;    // smallest distance between opposite faces of the prism
+    wmin = std::min({h[0] * h[1] * h[2] / std::sqrt(h[1] * h[1] * h[2] * h[2] + h[5] * h[5] * h[2] * h[2] +
+                                                    (h[5] * h[3] - h[1] * h[4]) * (h[5] * h[3] - h[1] * h[4])),
+                     h[1] * h[2] / std::sqrt(h[2] * h[2] + h[3] * h[3]), h[2]});
+  }
+  if (2.0 * cut >= wmin)
+    error->all(FLERR, "{}: the box ({:.6g} between opposite faces) must be wider than twice {} = {:.6g}", who_, wmin,
+               what, cut);
+}
+
+void BloodlbSurface::check_edges()
+{
+  double **x = atom->x;
+  const tagint *tag = atom->tag;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & mgroupbit_)) continue;
+    for (int m = 0; m < atom->num_angle[i]; ++m) {
+      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
+      const tagint ta[2] = {atom->angle_atom1[i][m], atom->angle_atom3[i][m]};
+      int v[3] = {-1, i, -1};
+      for (int k = 0; k < 2; ++k) {
+        const int j = atom->map(ta[k]);
+        if (j < 0)
+          error->one(FLERR, "{}: atom {} of a triangle of atom {} is missing on this rank at step {} (increase "
+                            "comm_modify cutoff)", who_, ta[k], tag[i], update->ntimestep);
+        v[2 * k] = domain->closest_image(i, j);
+      }
+      for (int e = 0; e < 3; ++e) {
+        const double l = bloodlb::vec3::distance(x[v[e]], x[v[(e + 1) % 3]]);
+        if (l > lmax)
+          error->one(FLERR, "{}: a triangle edge of atom {} is {:.6g} long at step {}, more than lmax = {:.6g}, so "
+                            "contacts near it could be missed: give a larger 'lmax'", who_, tag[i], l,
+                     update->ntimestep, lmax);
+      }
+    }
+  }
+}
+
+// A triangle within rc - lmax of the point has all three vertices within rc, and the neighbour
+// list holds exactly their images closest to the point (rc + skin < half the box), so no
+// atom->map() or closest_image() is needed.
+int BloodlbSurface::near(int i, const int *jlist, int jnum, double rc)
+{
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const tagint mt = maxtag();
+  const double rcsq = rc * rc;
+  if (stamp_ == INT_MAX) {
+    std::fill(vstamp_.begin(), vstamp_.end(), -1);
+    std::fill(tstamp_.begin(), tstamp_.end(), -1);
+    stamp_ = 0;
+  }
+  cand_.clear();
+  ctri_.clear();
+  for (int jj = 0; jj < jnum; ++jj) {
+    const int j = jlist[jj] & NEIGHMASK;
+    if (!(mask[j] & mgroupbit_) || tag[j] > mt) continue;
+    const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+    if (dx * dx + dy * dy + dz * dz > rcsq) continue;
+    const tagint tj = tag[j];
+    if (vstamp_[tj] == stamp_)
+      error->one(FLERR, "{}: two images of membrane atom {} are within {} + lmax = {:.6g} of atom {}: the box is "
+                        "too small (or too tilted) for the cutoff", who_, tj, cutname_, rc, tag[i]);
+    vstamp_[tj] = stamp_;
+    vloc_[tj] = j;
+    for (int k = inc_off[tj]; k < inc_off[tj + 1]; ++k) {
+      const int t = inc[k];
+      if (tstamp_[t] != stamp_) {
+        tstamp_[t] = stamp_;
+        tcount_[t] = 0;
+      }
+      if (++tcount_[t] == 3) cand_.push_back(t);
+    }
+  }
+  stamp_++;
+  std::sort(cand_.begin(), cand_.end());    // a fixed order whatever the processor grid
+  for (int t : cand_)
+    for (int v = 0; v < 3; ++v) ctri_.push_back(vloc_[tri[3 * t + v]]);
+  return (int) cand_.size();
+}
+
+void BloodlbSurface::zero_forces()
+{
+  if (atom->nmax > nmax_) {
+    memory->destroy(fm);
+    nmax_ = atom->nmax;
+    memory->create(fm, nmax_, 3, "bloodlb/surface:fm");
+  }
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; ++i) fm[i][0] = fm[i][1] = fm[i][2] = 0.0;
+}
+
+int BloodlbSurface::pack_reverse(int n, int first, double *buf) const
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i) {
+    buf[m++] = fm[i][0];
+    buf[m++] = fm[i][1];
+    buf[m++] = fm[i][2];
+  }
+  return m;
+}
+
+void BloodlbSurface::unpack_reverse(int n, const int *list, const double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = list[i];
+    fm[j][0] += buf[m++];
+    fm[j][1] += buf[m++];
+    fm[j][2] += buf[m++];
+  }
+}
+
+void BloodlbSurface::add_forces() const
+{
+  double **f = atom->f;
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int d = 0; d < 3; ++d) f[i][d] += fm[i][d];
+}
+
+// sum over the four points of x (x) F: the pair acts along p - c = s n
+void BloodlbSurface::virial_pair(double *virial, double fr, double s, const double n[3])
+{
+  const double w = fr * s;
+  virial[0] += w * n[0] * n[0];
+  virial[1] += w * n[1] * n[1];
+  virial[2] += w * n[2] * n[2];
+  virial[3] += w * n[0] * n[1];
+  virial[4] += w * n[0] * n[2];
+  virial[5] += w * n[1] * n[2];
+}
+
+double BloodlbSurface::memory_usage() const
+{
+  return 3.0 * nmax_ * sizeof(double) + tri.capacity() * sizeof(tagint) +
+      (inc.capacity() + inc_off.capacity() + 4 * vstamp_.capacity()) * sizeof(int);
+}

@@ -1,0 +1,64 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BloodLB: the cells' triangulated surfaces as seen by a fix that puts points against them
+   (fix bloodlb/morse: NPs; fix bloodlb/contact: the vertices of other cells). One place for the
+   triangle table, the neighbour search of the triangles near a point, the forces on owned and
+   ghost vertices (reverse-communicated by the fix) and the virial of a point-surface pair.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_BLOODLB_SURFACE_H
+#define LMP_BLOODLB_SURFACE_H
+
+#include "pointers.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class BloodlbSurface : protected Pointers {
+ public:
+  // who: the fix's name for its messages ("Fix bloodlb/morse"); cutname: the name of its cutoff
+  BloodlbSurface(class LAMMPS *, const std::string &who, const std::string &cutname);
+  ~BloodlbSurface() override;
+
+  // the triangles (angles whose atoms are all in the membrane group), by atom IDs, sorted and
+  // identical on every rank, their incidence, and lmax (given, or 1.5 times the longest rest edge)
+  void build(int mgroupbit, const std::string &mgroup_id, double lmax_user);
+  // the neighbour cutoff cut = cutoff + lmax + skin against the ghost cutoff and the box width
+  void check_cutoff(double cut);
+  // the search assumes no edge is longer than lmax: check the triangles of owned atoms
+  void check_edges();
+
+  // The triangles whose three vertices are within rc of x[i] among the neighbours jlist of i
+  // (one image per atom: the one closest to i), sorted by index; vloc(t, k) is the local index of
+  // vertex k of triangle t (valid until the next call). Returns the number of candidates.
+  int near(int i, const int *jlist, int jnum, double rc);
+  const std::vector<int> &candidates() const { return cand_; }
+  const std::vector<int> &candidate_vertices() const { return ctri_; }    // 3 local indices each
+  int vloc(int t, int k) const { return vloc_[tri[3 * t + k]]; }
+
+  // forces on owned and ghost atoms: zero before the loop, reverse-communicate, add to atom->f
+  void zero_forces();
+  double **fm;
+  int pack_reverse(int n, int first, double *buf) const;
+  void unpack_reverse(int n, const int *list, const double *buf);
+  void add_forces() const;
+  // virial of a pair p - c = s n (s the signed distance) with force magnitude fr along n
+  static void virial_pair(double *virial, double fr, double s, const double n[3]);
+
+  std::vector<tagint> tri;    // 3 atom IDs per triangle
+  std::vector<int> inc_off, inc;    // triangles of each atom ID
+  double lmax;
+  tagint maxtag() const { return (tagint) inc_off.size() - 2; }
+  double memory_usage() const;
+
+ private:
+  std::string who_, cutname_;
+  int mgroupbit_, nmax_;
+  std::vector<int> vstamp_, vloc_, tstamp_, tcount_, cand_, ctri_;    // stamped, never cleared
+  int stamp_;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
