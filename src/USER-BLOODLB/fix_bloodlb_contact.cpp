@@ -1,0 +1,281 @@
+/* ----------------------------------------------------------------------
+   BloodLB: fix bloodlb/contact -- cell-cell contact on the membranes' triangulated surfaces.
+
+   Energy: U = sum over membrane vertices i, over cells C other than i's: phi(s_iC), with s_iC
+   the signed distance from vertex i to the surface of C (the closest of C's triangles, negative
+   inside C). A vertex-vertex potential would not do: the vertices of a 613-vertex cell are
+   further apart than the range, and two membranes would pass through each other between them.
+   One closest triangle per cell (not a sum over triangles) so the surface is not counted twice
+   near edges. phi is an exponential repulsion, shifted so that energy and force vanish at the
+   cutoff. Forces: vertex i gets f n, the closest triangle's vertices -w_k f n (barycentric
+   weights of the closest point): they balance and carry no torque.
+   The triangles, their search and the ghost forces are those of fix bloodlb/morse
+   (bloodlb_surface): each vertex is handled by its owner, the triangle vertices' forces are
+   reverse-communicated, so the result does not depend on the processor grid or newton.
+------------------------------------------------------------------------- */
+
+#include "fix_bloodlb_contact.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_bloodlb_fluid.h"
+#include "group.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include "bloodlb_args.h"
+#include "bloodlb_surface.h"
+#include "morse_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+namespace ms = bloodlb::morse;
+
+FixBloodlbContact::FixBloodlbContact(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), eps_(-1.0), delta_user_(0.0), delta_(0.0), rc_user_(0.0), rc_(0.0), lmax_user_(0.0),
+    surf_(nullptr), list_(nullptr), energy_(0.0), reduced_energy_(0.0), energy_reduced_(false),
+    stats_reduced_(false), inside_warned_(false)
+{
+  using namespace bloodlb_args;
+  Parser p(error, "Fix bloodlb/contact");
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    p.need(iarg, narg, arg, 1);
+    const char *val = arg[iarg + 1];
+    if (key == "strength") {
+      eps_ = p.real(key, val, positive());
+    } else if (key == "range") {
+      delta_user_ = p.real(key, val, positive());
+    } else if (key == "cutoff") {
+      rc_user_ = p.real(key, val, positive());
+    } else if (key == "lmax") {
+      lmax_user_ = p.real(key, val, positive());
+    } else
+      p.unknown(arg[iarg], {"strength", "range", "cutoff", "lmax"});
+  }
+  if (eps_ < 0.0) p.fail("missing 'strength <energy>'");
+
+  scalar_flag = 1;    // the energy
+  extscalar = 1;
+  vector_flag = 1;
+  size_vector = 3;
+  extvector = 0;
+  global_freq = 1;
+  energy_global_flag = 1;
+  virial_global_flag = 1;
+  thermo_virial = 1;
+  comm_reverse = 3;
+  for (int k = 0; k < 3; ++k) stats_[k] = reduced_[k] = 0.0;
+  surf_ = new BloodlbSurface(lmp, "Fix bloodlb/contact", "cutoff");
+}
+
+FixBloodlbContact::~FixBloodlbContact()
+{
+  delete surf_;
+}
+
+int FixBloodlbContact::setmask()
+{
+  return POST_FORCE | MIN_POST_FORCE;
+}
+
+// phi(s) = eps [exp(-s/delta) - exp(-rc/delta) (1 + (rc - s)/delta)] for s < rc, 0 beyond:
+// the exponential with its value and slope at rc subtracted (force and energy continuous)
+double FixBloodlbContact::energy(double eps, double delta, double rc, double s)
+{
+  if (s >= rc) return 0.0;
+  const double ec = std::exp(-rc / delta);
+  return eps * (std::exp(-s / delta) - ec * (1.0 + (rc - s) / delta));
+}
+
+double FixBloodlbContact::force(double eps, double delta, double rc, double s)
+{
+  if (s >= rc) return 0.0;
+  return eps / delta * (std::exp(-s / delta) - std::exp(-rc / delta));
+}
+
+void FixBloodlbContact::init()
+{
+  if (!atom->molecule_flag || atom->molecular != Atom::MOLECULAR)
+    error->all(FLERR, "Fix bloodlb/contact needs molecule IDs (one per cell) and the cells' triangles as "
+                      "angles: use atom_style bloodlb/membrane");
+  // the range: given, or one lattice spacing of the fix bloodlb/fluid
+  delta_ = delta_user_;
+  if (delta_ == 0.0) {
+    for (int k = 0; k < modify->nfix; ++k)
+      if (strcmp(modify->fix[k]->style, "bloodlb/fluid") == 0) {
+        delta_ = dynamic_cast<FixBloodlbFluid *>(modify->fix[k])->units().dx;
+        break;
+      }
+    if (delta_ == 0.0)
+      error->all(FLERR, "Fix bloodlb/contact: missing 'range <length>' (the default, one lattice spacing, needs a "
+                        "fix bloodlb/fluid)");
+  }
+  rc_ = rc_user_ > 0.0 ? rc_user_ : delta_;
+
+  surf_->build(groupbit, group->names[igroup], lmax_user_);
+  const double cut = rc_ + surf_->lmax + neighbor->skin;
+  surf_->check_cutoff(cut);
+  const int irequest = neighbor->request(this, instance_me);
+  neighbor->requests[irequest]->pair = 0;
+  neighbor->requests[irequest]->fix = 1;
+  neighbor->requests[irequest]->half = 0;
+  neighbor->requests[irequest]->full = 1;
+  neighbor->requests[irequest]->cut = 1;
+  neighbor->requests[irequest]->cutoff = cut;
+}
+
+void FixBloodlbContact::init_list(int, NeighList *ptr)
+{
+  list_ = ptr;
+}
+
+void FixBloodlbContact::setup(int vflag)
+{
+  if (comm->me == 0)
+    utils::logmesg(lmp, "Fix bloodlb/contact: {} triangles, range {:.6g}, cutoff {:.6g}, neighbour cutoff "
+                        "cutoff + lmax = {:.6g} + {:.6g}\n", surf_->tri.size() / 3, delta_, rc_, rc_, surf_->lmax);
+  compute(vflag);
+}
+
+void FixBloodlbContact::min_setup(int vflag)
+{
+  compute(vflag);
+}
+
+void FixBloodlbContact::post_force(int vflag)
+{
+  compute(vflag);
+}
+
+void FixBloodlbContact::min_post_force(int vflag)
+{
+  compute(vflag);
+}
+
+void FixBloodlbContact::compute(int vflag)
+{
+  v_init(vflag);
+  surf_->check_edges();
+  surf_->zero_forces();
+  double **fm = surf_->fm;
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag, *molecule = atom->molecule;
+  const double rc = rc_ + surf_->lmax;
+  energy_ = 0.0;
+  double ncontact = 0.0, smin = rc_, ninside = 0.0;
+  energy_reduced_ = stats_reduced_ = false;
+
+  struct Contact {
+    tagint cell;
+    int t;
+    ms::Closest c;
+    int v[3];
+  };
+  std::vector<Contact> best;
+  best.reserve(8);
+  const int inum = list_->inum;
+  const int *ilist = list_->ilist, *numneigh = list_->numneigh;
+  int **firstneigh = list_->firstneigh;
+  for (int ii = 0; ii < inum; ++ii) {
+    const int i = ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    if (surf_->near(i, firstneigh[i], numneigh[i], rc) == 0) continue;
+    const std::vector<int> &cand = surf_->candidates();
+    const std::vector<int> &ctri = surf_->candidate_vertices();
+    const tagint own = molecule[i];
+
+    // the closest triangle of each other cell (ascending triangle index breaks ties)
+    best.clear();
+    for (int t : cand) {
+      const int v[3] = {surf_->vloc(t, 0), surf_->vloc(t, 1), surf_->vloc(t, 2)};
+      const tagint cell = molecule[v[0]];
+      if (cell == own) continue;    // no self-contact within a cell
+      const ms::Closest c = ms::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]);
+      if (c.d >= rc_) continue;
+      auto it = std::find_if(best.begin(), best.end(), [cell](const Contact &b) { return b.cell == cell; });
+      if (it == best.end()) best.push_back({cell, t, c, {v[0], v[1], v[2]}});
+      else if (c.d < it->c.d) *it = {cell, t, c, {v[0], v[1], v[2]}};
+    }
+    std::sort(best.begin(), best.end(), [](const Contact &a, const Contact &b) { return a.cell < b.cell; });
+
+    for (const Contact &b : best) {
+      // signed: a vertex that went through the other membrane is pushed back out, not further in
+      const double sign = ms::pseudo_normal_sign(x[i], b.c, b.v, (int) cand.size(), ctri.data(), x);
+      const double s = sign * b.c.d;
+      const double fr = force(eps_, delta_, rc_, s);
+      energy_ += energy(eps_, delta_, rc_, s);
+      const double fs = sign * fr;
+      const double *n = b.c.n;
+      for (int d = 0; d < 3; ++d) {
+        fm[i][d] += fs * n[d];
+        for (int k = 0; k < 3; ++k) fm[b.v[k]][d] -= b.c.w[k] * fs * n[d];
+      }
+      if (vflag_global) BloodlbSurface::virial_pair(virial, fr, s, n);
+      ncontact += 1.0;
+      smin = std::min(smin, s);
+      if (sign < 0.0) {
+        ninside += 1.0;
+        if (!inside_warned_) {
+          inside_warned_ = true;
+          error->warning(FLERR, "Fix bloodlb/contact: vertex {} (cell {}) is inside cell {} ({:.4g} below its "
+                                "membrane) at step {}: pushed outwards (warned once per rank)", tag[i], own,
+                         b.cell, b.c.d, update->ntimestep);
+        }
+      }
+    }
+  }
+  stats_[0] = ncontact;
+  stats_[1] = smin;
+  stats_[2] = ninside;
+  comm->reverse_comm_fix(this);
+  surf_->add_forces();
+}
+
+double FixBloodlbContact::compute_scalar()
+{
+  if (!energy_reduced_) {
+    MPI_Allreduce(&energy_, &reduced_energy_, 1, MPI_DOUBLE, MPI_SUM, world);
+    energy_reduced_ = true;
+  }
+  return reduced_energy_;
+}
+
+// 1: vertex-cell contacts (signed distance < cutoff); 2: smallest signed distance (the cutoff if
+// none, < 0 for a vertex inside another cell); 3: contacts of vertices inside another cell
+double FixBloodlbContact::compute_vector(int n)
+{
+  if (!stats_reduced_) {
+    MPI_Allreduce(&stats_[0], &reduced_[0], 1, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(&stats_[1], &reduced_[1], 1, MPI_DOUBLE, MPI_MIN, world);
+    MPI_Allreduce(&stats_[2], &reduced_[2], 1, MPI_DOUBLE, MPI_SUM, world);
+    stats_reduced_ = true;
+  }
+  return reduced_[n];
+}
+
+int FixBloodlbContact::pack_reverse_comm(int n, int first, double *buf)
+{
+  return surf_->pack_reverse(n, first, buf);
+}
+
+void FixBloodlbContact::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  surf_->unpack_reverse(n, list, buf);
+}
+
+double FixBloodlbContact::memory_usage()
+{
+  return surf_->memory_usage();
+}

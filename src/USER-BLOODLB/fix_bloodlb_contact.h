@@ -1,0 +1,52 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BloodLB: cell-cell contact, a repulsion of each membrane vertex from the triangulated surfaces
+   of the other cells. See doc/fix_bloodlb_contact.rst.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(bloodlb/contact,FixBloodlbContact);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_BLOODLB_CONTACT_H
+#define LMP_FIX_BLOODLB_CONTACT_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixBloodlbContact : public Fix {
+ public:
+  FixBloodlbContact(class LAMMPS *, int, char **);
+  ~FixBloodlbContact() override;
+  int setmask() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void setup(int) override;
+  void min_setup(int) override;
+  void post_force(int) override;
+  void min_post_force(int) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
+
+  // the potential of a signed separation s: phi(s) and -dphi/ds (>= 0 below the cutoff)
+  static double energy(double eps, double delta, double rc, double s);
+  static double force(double eps, double delta, double rc, double s);
+
+ private:
+  double eps_, delta_user_, delta_, rc_user_, rc_, lmax_user_;
+  class BloodlbSurface *surf_;
+  class NeighList *list_;
+  double energy_, reduced_energy_, stats_[3], reduced_[3];
+  bool energy_reduced_, stats_reduced_, inside_warned_;
+  void compute(int vflag);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
