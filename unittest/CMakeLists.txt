@@ -62,3 +62,13 @@ add_test(NAME docs.examples
          COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_examples.py --lmp $<TARGET_FILE:lmp>
                  --rbc-mesh $<TARGET_FILE:rbc_mesh> --workdir ${CMAKE_CURRENT_BINARY_DIR}/docs_examples)
 set_tests_properties(docs.examples PROPERTIES ENVIRONMENT "${MPI_ENV}" TIMEOUT 600)
+
+# cells: cell-cell contact (fix bloodlb/contact) and other multi-cell styles
+file(GLOB CELLS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cells/test_*.py)
+foreach(t ${CELLS_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  string(REPLACE "test_" "" name ${name})
+  add_test(NAME cells.${name}
+           COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --workdir ${CMAKE_CURRENT_BINARY_DIR}/cells_${name})
+  set_tests_properties(cells.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 300)
+endforeach()
