@@ -164,8 +164,9 @@ void BloodlbSurface::check_edges()
 // A triangle within rc - lmax of the point has all three vertices within rc, and the neighbour
 // list holds exactly their images closest to the point (rc + skin < half the box), so no
 // atom->map() or closest_image() is needed.
-int BloodlbSurface::near(int i, const int *jlist, int jnum, double rc)
+int BloodlbSurface::near(int i, const int *jlist, int jnum, double rc, bool other_cells)
 {
+  const tagint *molecule = atom->molecule;
   double **x = atom->x;
   const int *mask = atom->mask;
   const tagint *tag = atom->tag;
@@ -181,6 +182,7 @@ int BloodlbSurface::near(int i, const int *jlist, int jnum, double rc)
   for (int jj = 0; jj < jnum; ++jj) {
     const int j = jlist[jj] & NEIGHMASK;
     if (!(mask[j] & mgroupbit_) || tag[j] > mt) continue;
+    if (other_cells && molecule[j] == molecule[i]) continue;
     const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
     if (dx * dx + dy * dy + dz * dz > rcsq) continue;
     const tagint tj = tag[j];

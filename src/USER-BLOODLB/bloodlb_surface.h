@@ -32,7 +32,8 @@ class BloodlbSurface : protected Pointers {
   // The triangles whose three vertices are within rc of x[i] among the neighbours jlist of i
   // (one image per atom: the one closest to i), sorted by index; vloc(t, k) is the local index of
   // vertex k of triangle t (valid until the next call). Returns the number of candidates.
-  int near(int i, const int *jlist, int jnum, double rc);
+  // other_cells: only atoms of molecules other than i's (the triangles of i's own cell are skipped)
+  int near(int i, const int *jlist, int jnum, double rc, bool other_cells = false);
   const std::vector<int> &candidates() const { return cand_; }
   const std::vector<int> &candidate_vertices() const { return ctri_; }    // 3 local indices each
   int vloc(int t, int k) const { return vloc_[tri[3 * t + k]]; }

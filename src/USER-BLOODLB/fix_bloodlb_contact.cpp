@@ -191,7 +191,7 @@ void FixBloodlbContact::compute(int vflag)
   for (int ii = 0; ii < inum; ++ii) {
     const int i = ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    if (surf_->near(i, firstneigh[i], numneigh[i], rc) == 0) continue;
+    if (surf_->near(i, firstneigh[i], numneigh[i], rc, true) == 0) continue;
     const std::vector<int> &cand = surf_->candidates();
     const std::vector<int> &ctri = surf_->candidate_vertices();
     const tagint own = molecule[i];
