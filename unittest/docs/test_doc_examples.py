@@ -14,7 +14,8 @@ leaves out and needs is added around it, by these rules and nothing else:
   * after its create_box (or the added box): one cell (molecule rbc, type 1) if it uses a membrane
     style or fix and places none itself; 20 point particles of the last atom type (in a slab
     clear of the cell) if it names a group it does not define; each such group (type 1 for a
-    membrane group -- of fix bloodlb/cell or after `membrane` -- otherwise the particles);
+    membrane group -- of fix bloodlb/cell, the group of fix bloodlb/contact, or after `membrane` --
+    otherwise the particles);
     `comm_modify cutoff 3.0` unless set; a fluid `fix <id> all bloodlb/fluid dx 0.5 viscosity 1.2`
     (timestep 0.01) for each `fluid <id>` it names and does not define;
   * after it: `mass t 1.0` for each atom type it leaves unset; with a cell, the membrane styles and
@@ -104,7 +105,7 @@ def type_set(spec, n):
 # commands that must come before a box is created (single-line in the docs)
 SETUP = {"units", "atom_style", "dimension", "boundary", "processors", "atom_modify", "newton"}
 MEMBRANE = {"bond_style", "angle_style", "dihedral_style", "bond_coeff", "angle_coeff", "dihedral_coeff"}
-MEMBRANE_FIXES = {"bloodlb/cell", "bloodlb/morse"}
+MEMBRANE_FIXES = {"bloodlb/cell", "bloodlb/morse", "bloodlb/contact"}
 STYLES = [("bond", "wlc/pow", "mu0 6.3e-3 temp 310 x0 0.4545 m 2"), ("angle", "bloodlb/area", "kd 6.3e-3"),
           ("dihedral", "bloodlb/bending", "kc 2.4e-4")]
 BOX = ("region box prism 0 16 0 16 0 12 0 0 0\n"
@@ -138,7 +139,8 @@ def complete(text):
         scene += ["molecule rbc rbc642.mol", "create_atoms 0 single 8 8 6 mol rbc 4321 units box"]
     # groups the block uses but does not define
     defined = {c[1] for c in cmds if c[0] == "group"} | {"all"}
-    membrane = {c[1] for c in cmds if c[0] == "fix" and c[3] == "bloodlb/cell"}
+    membrane = {c[2] for c in cmds if c[0] == "fix" and c[3] == "bloodlb/contact"}
+    membrane |= {c[1] for c in cmds if c[0] == "fix" and c[3] == "bloodlb/cell"}
     membrane |= {c[i + 1] for c in cmds for i, w in enumerate(c[:-1]) if w == "membrane"}
     used = [c[2] for c in cmds if c[0] in ("fix", "compute", "dump") and len(c) > 2]
     used += sorted(membrane)
