@@ -7,7 +7,7 @@
    further apart than the range, and two membranes would pass through each other between them.
    One closest triangle per cell (not a sum over triangles) so the surface is not counted twice
    near edges. phi is an exponential repulsion, shifted so that energy and force vanish at the
-   cutoff. Forces: vertex i gets f n, the closest triangle's vertices -w_k f n (barycentric
+   cutoff (core/morse_surface: contact_energy, contact_force). Forces: vertex i gets f n, the closest triangle's vertices -w_k f n (barycentric
    weights of the closest point): they balance and carry no torque.
    The triangles, their search and the ghost forces are those of fix bloodlb/morse
    (bloodlb_surface): each vertex is handled by its owner, the triangle vertices' forces are
@@ -89,21 +89,6 @@ int FixBloodlbContact::setmask()
   return POST_FORCE | MIN_POST_FORCE;
 }
 
-// phi(s) = eps [exp(-s/delta) - exp(-rc/delta) (1 + (rc - s)/delta)] for s < rc, 0 beyond:
-// the exponential with its value and slope at rc subtracted (force and energy continuous)
-double FixBloodlbContact::energy(double eps, double delta, double rc, double s)
-{
-  if (s >= rc) return 0.0;
-  const double ec = std::exp(-rc / delta);
-  return eps * (std::exp(-s / delta) - ec * (1.0 + (rc - s) / delta));
-}
-
-double FixBloodlbContact::force(double eps, double delta, double rc, double s)
-{
-  if (s >= rc) return 0.0;
-  return eps / delta * (std::exp(-s / delta) - std::exp(-rc / delta));
-}
-
 void FixBloodlbContact::init()
 {
   if (!atom->molecule_flag || atom->molecular != Atom::MOLECULAR)
@@ -173,6 +158,10 @@ void FixBloodlbContact::compute(int vflag)
   const int *mask = atom->mask;
   const tagint *tag = atom->tag, *molecule = atom->molecule;
   const double rc = rc_ + surf_->lmax;
+  ms::Contact pot;
+  pot.eps = eps_;
+  pot.delta = delta_;
+  pot.rc = rc_;
   energy_ = 0.0;
   double ncontact = 0.0, smin = rc_, ninside = 0.0;
   energy_reduced_ = stats_reduced_ = false;
@@ -214,8 +203,8 @@ void FixBloodlbContact::compute(int vflag)
       // signed: a vertex that went through the other membrane is pushed back out, not further in
       const double sign = ms::pseudo_normal_sign(x[i], b.c, b.v, (int) cand.size(), ctri.data(), x);
       const double s = sign * b.c.d;
-      const double fr = force(eps_, delta_, rc_, s);
-      energy_ += energy(eps_, delta_, rc_, s);
+      const double fr = ms::contact_force(pot, s);
+      energy_ += ms::contact_energy(pot, s);
       const double fs = sign * fr;
       const double *n = b.c.n;
       for (int d = 0; d < 3; ++d) {

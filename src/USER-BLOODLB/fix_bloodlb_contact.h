@@ -33,10 +33,6 @@ class FixBloodlbContact : public Fix {
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
 
-  // the potential of a signed separation s: phi(s) and -dphi/ds (>= 0 below the cutoff)
-  static double energy(double eps, double delta, double rc, double s);
-  static double force(double eps, double delta, double rc, double s);
-
  private:
   double eps_, delta_user_, delta_, rc_user_, rc_, lmax_user_;
   class BloodlbSurface *surf_;

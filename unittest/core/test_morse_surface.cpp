@@ -515,3 +515,29 @@ TEST(MorseSurface, BiconcaveSignAgreesWithWindingNumber)
   EXPECT_GT(inside, n / 4);
   EXPECT_LT(inside, 3 * n / 4);
 }
+
+// The cell-cell contact potential: force = -dphi/ds by central differences (step 1e-6 delta:
+// truncation ~1e-12, round-off ~1e-10 of the force scale), energy and force zero at and beyond
+// the cutoff and continuous there, repulsive and decreasing below it, and the closed form at 0.
+TEST(MorseSurface, ContactPotential)
+{
+  namespace ms = bloodlb::morse;
+  ms::Contact c;
+  c.eps = 2.5e-3;
+  c.delta = 1.0 / 3.0;
+  c.rc = 0.5;
+  const double h = 1e-6 * c.delta, fscale = c.eps / c.delta;
+  for (double s = -0.2; s < c.rc - 2 * h; s += 0.01) {
+    const double fd = -(ms::contact_energy(c, s + h) - ms::contact_energy(c, s - h)) / (2 * h);
+    EXPECT_NEAR(ms::contact_force(c, s), fd, 1e-8 * fscale) << "s = " << s;
+    EXPECT_GT(ms::contact_force(c, s), ms::contact_force(c, s + 0.01));
+    EXPECT_GT(ms::contact_energy(c, s), 0.0);
+  }
+  EXPECT_EQ(ms::contact_energy(c, c.rc), 0.0);
+  EXPECT_EQ(ms::contact_force(c, c.rc + 1.0), 0.0);
+  EXPECT_NEAR(ms::contact_energy(c, c.rc - 1e-7), 0.0, 1e-12 * c.eps);    // quadratic at the cut
+  EXPECT_NEAR(ms::contact_force(c, c.rc - 1e-7), 0.0, 1e-6 * fscale);
+  const double ec = std::exp(-c.rc / c.delta);
+  EXPECT_NEAR(ms::contact_energy(c, 0.0), c.eps * (1.0 - ec * (1.0 + c.rc / c.delta)), 1e-15);
+  EXPECT_NEAR(ms::contact_force(c, 0.0), fscale * (1.0 - ec), 1e-15);
+}

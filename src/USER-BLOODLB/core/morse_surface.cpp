@@ -285,5 +285,17 @@ Envelope morse_envelope(const Morse &m, double r, double lambda)
   return e;
 }
 
+double contact_energy(const Contact &c, double s)
+{
+  if (s >= c.rc) return 0.0;
+  return c.eps * (std::exp(-s / c.delta) - std::exp(-c.rc / c.delta) * (1.0 + (c.rc - s) / c.delta));
+}
+
+double contact_force(const Contact &c, double s)
+{
+  if (s >= c.rc) return 0.0;
+  return c.eps / c.delta * (std::exp(-s / c.delta) - std::exp(-c.rc / c.delta));
+}
+
 }    // namespace morse
 }    // namespace bloodlb

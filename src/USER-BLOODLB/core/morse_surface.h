@@ -93,5 +93,17 @@ struct Envelope {
 // lambda >= 0; lambda = 0 is the plain (explicit) potential
 Envelope morse_envelope(const Morse &m, double r, double lambda);
 
+// Cell-cell contact (fix bloodlb/contact): an exponential repulsion of decay length delta and
+// energy scale eps on the signed separation s, shifted so that energy and force vanish at the
+// cutoff rc: phi(s) = eps [exp(-s/delta) - exp(-rc/delta) (1 + (rc - s)/delta)] for s < rc,
+// 0 beyond; contact_force = -dphi/ds = eps/delta (exp(-s/delta) - exp(-rc/delta)) >= 0.
+struct Contact {
+  double eps = 1.0;
+  double delta = 1.0;
+  double rc = 1.0;
+};
+double contact_energy(const Contact &c, double s);
+double contact_force(const Contact &c, double s);
+
 }    // namespace morse
 }    // namespace bloodlb
