@@ -211,7 +211,7 @@ void Indicator::runs_of(int id, const std::vector<int> &tris, const int *tri, st
       throw std::invalid_argument("Indicator: cell " + std::to_string(id) +
                                   " spans more than 1020 lattice spacings (vertices unwrapped per cell?)");
     B[d] = (long) (lo[d] >> FIX_BITS);    // floor, also below zero
-    BF[d] = (int64_t) B[d] << FIX_BITS;
+    BF[d] = (int64_t) B[d] * ((int64_t) 1 << FIX_BITS);    // B may be negative: no left shift
   }
   const int ny = (int) ((hi[1] - BF[1]) >> FIX_BITS) + 1, nz = (int) ((hi[2] - BF[2]) >> FIX_BITS) + 1;
 
