@@ -11,13 +11,11 @@ a = parse_args()
 ck = Checks()
 mu, rho, dx, L = 1.2, 1.0, 1.0 / 3.0, 32    # cP, g/cm^3, um in units micro
 every = 20
-for tau in (0.6, 0.8, 1.5):
-    dt = (tau - 0.5) / 3.0 * dx * dx * rho / mu    # the timestep that should give this tau
-    nu_lat = (tau - 0.5) / 3.0
-    k = 2 * np.pi / L
-    steps = int(3.0 / (nu_lat * k * k))    # three e-foldings
-    steps -= steps % every
-    tag = f"tau{tau}"
+
+
+def decay_rate(tag, dt, mu, rho, steps):
+    """Run a shear wave (mode 1 along y) for `steps` steps and fit its amplitude's decay rate,
+    per step, after the first three outputs (where the missing non-equilibrium part relaxes)."""
     run_lammps(a.lmp, a.workdir, f"""units micro
 atom_style atomic
 boundary p p p
@@ -30,16 +28,24 @@ fix fl all bloodlb/fluid dx {dx:.17g} viscosity {mu} density {rho} init wave 0.0
 thermo 0
 run {steps}
 """, tag)
-    y = (np.arange(L) + 0.5)
+    k, y = 2 * np.pi / L, np.arange(L) + 0.5
     t, amp = [], []
     for s in range(every, steps + 1, every):
-        d = read_vti(f"{a.workdir}/{tag}.{s}.vti")
-        ux = d["velocity"][0, :, 0, 0]
+        ux = read_vti(f"{a.workdir}/{tag}.{s}.vti")["velocity"][0, :, 0, 0]
         amp.append(2.0 / L * np.sum(ux * np.sin(k * y)))
         t.append(s)
     t, amp = np.array(t), np.array(amp)
-    keep = t >= 3 * every    # skip the start, where the missing non-equilibrium part relaxes
-    slope = -np.polyfit(t[keep], np.log(amp[keep]), 1)[0]
+    keep = t >= 3 * every
+    return -np.polyfit(t[keep], np.log(amp[keep]), 1)[0]
+
+
+for tau in (0.6, 0.8, 1.5):
+    dt = (tau - 0.5) / 3.0 * dx * dx * rho / mu    # the timestep that should give this tau
+    nu_lat = (tau - 0.5) / 3.0
+    k = 2 * np.pi / L
+    steps = int(3.0 / (nu_lat * k * k))    # three e-foldings
+    steps -= steps % every
+    slope = decay_rate(f"tau{tau}", dt, mu, rho, steps)
     theory = nu_lat * k * k * (1 + tau * (1 - tau) * k * k / 3)
     lead = nu_lat * k * k
     rel = abs(slope - theory) / theory
@@ -61,28 +67,7 @@ for mu_p, rho_p, dt_p in ((1.2, 1.0, 0.02), (3.5, 1.05, 0.01)):
     rate_hand = nu * k_phys**2 * (1 + tau_hand * (1 - tau_hand) * kl2 / 3)    # 1/us
     steps = int(3.0 / (rate_hand * dt_p))
     steps -= steps % every
-    tag = f"phys{mu_p}_{rho_p}"
-    run_lammps(a.lmp, a.workdir, f"""units micro
-atom_style atomic
-boundary p p p
-comm_modify cutoff 1.0
-region box block 0 {2*dx} 0 {L*dx} 0 {2*dx}
-create_box 1 box
-mass 1 1.0
-timestep {dt_p}
-fix fl all bloodlb/fluid dx {dx:.17g} viscosity {mu_p} density {rho_p} init wave 0.001 1 vtk {every} {tag}
-thermo 0
-run {steps}
-""", tag)
-    y = (np.arange(L) + 0.5) * dx
-    t, amp = [], []
-    for s_ in range(every, steps + 1, every):
-        d = read_vti(f"{a.workdir}/{tag}.{s_}.vti")
-        amp.append(2.0 / L * np.sum(d["velocity"][0, :, 0, 0] * np.sin(k_phys * y)))
-        t.append(s_ * dt_p)
-    t, amp = np.array(t), np.array(amp)
-    keep = t >= 3 * every * dt_p
-    rate = -np.polyfit(t[keep], np.log(amp[keep]), 1)[0]
+    rate = decay_rate(f"phys{mu_p}_{rho_p}", dt_p, mu_p, rho_p, steps) / dt_p    # 1/us
     rel = abs(rate / rate_hand - 1)
     print(f"mu={mu_p} cP, rho={rho_p} g/cm^3, dt={dt_p} us (tau {tau_hand:.4f} by hand): measured "
           f"{rate:.8e}/us, by hand {rate_hand:.8e}/us (nu k^2 alone {nu * k_phys**2:.8e})")
