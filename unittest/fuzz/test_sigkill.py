@@ -1,8 +1,8 @@
 """A run killed with SIGKILL in the middle continues from its last restart file as if it had
 never stopped. Fluid with a body force and Lees-Edwards shear (the box flips at steps 125 and 375),
 two-way coupled Brownian particles and compute msd/nonaffine: the run writes `restart 100 r.*`
-and is killed once r.300 exists, so r.200 is complete; read_restart r.200 and `run 400 upto`
-must give the uninterrupted run's positions, non-affine displacements and fluid at step 400 (to
+and is killed once r.300 exists; read_restart of the newest complete file at or before step 300
+and `run 400 upto` must give the uninterrupted run's positions, non-affine displacements and fluid at step 400 (to
 round-off of the tilt, which fix deform recomputes from the restarted run's first step)."""
 import os
 import signal
@@ -43,8 +43,10 @@ def last_snapshot(path):
     starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
     k = starts[-1]
     step = int(lines[k + 1])
+    box = next(i for i in range(k, len(lines)) if lines[i].startswith("ITEM: BOX BOUNDS"))
+    xy = float(lines[box + 1].split()[2])
     first = next(i for i in range(k, len(lines)) if lines[i].startswith("ITEM: ATOMS")) + 1
-    return step, np.array([[float(v) for v in l.split()] for l in lines[first:first + N_NP]])
+    return step, xy, np.array([[float(v) for v in l.split()] for l in lines[first:first + N_NP]])
 
 
 run_lammps(a.lmp, w, script("full", END), "full")
@@ -66,15 +68,25 @@ p.wait()
 ck.check(p.returncode == -signal.SIGKILL, f"the run was killed in the middle (exit {p.returncode})")
 steps = sorted(int(f[2:]) for f in os.listdir(w) if f.startswith("r.") and f[2:].isdigit())
 ck.check(steps[:3] == [100, 200, 300], f"restart files written before the kill: steps {steps}")
-start = steps[-2]    # the newest may be incomplete
+# the newest may be incomplete; a slow poll may let the run pass step END, so resume from the
+# newest complete file at least 100 steps before END
+start = max(s for s in steps[:-1] if s <= END - 100)
 out = run_lammps(a.lmp, w, script("resumed", f"{END} upto", head=f"read_restart r.{start}\n"), "resumed")
 ck.check("Resetting global fix info from restart file" in out, f"state read from r.{start}")
 
-sf, F = last_snapshot(os.path.join(w, "pos.full"))
-sr, R = last_snapshot(os.path.join(w, "pos.resumed"))
+sf, xy, F = last_snapshot(os.path.join(w, "pos.full"))
+sr, _, R = last_snapshot(os.path.join(w, "pos.resumed"))
 ck.check(sf == sr == END, f"both runs reach step {END} ({sf}, {sr})")
+# Stored positions are wrapped only when LAMMPS reneighbours, and the resumed run reneighbours at
+# other steps (at its setup, then when its own displacement check fires), so an atom may sit one
+# periodic image away: remove whole box vectors (0,0,L), (xy,L,0) and (L,0,0), in that order.
 d = R[:, 1:4] - F[:, 1:4]
-d[:, 0] = (d[:, 0] + L / 2) % L - L / 2    # a flip may be taken at another step
+n = np.round(d[:, 2] / L)
+d[:, 2] -= n * L
+n = np.round(d[:, 1] / L)
+d[:, 1] -= n * L
+d[:, 0] -= n * xy
+d[:, 0] = (d[:, 0] + L / 2) % L - L / 2    # and a flip may be taken at another step
 dpos = np.abs(d).max()
 dmsd = np.abs(R[:, 4:] - F[:, 4:]).max() / np.abs(F[:, 4:]).max()
 ck.check((R[:, 0] == F[:, 0]).all() and dpos < 1e-12 * L,
