@@ -54,12 +54,14 @@ target_include_directories(lammps PRIVATE ${BLOODLB_PKG_DIR})
 target_link_libraries(lammps PRIVATE bloodlb_core)
 # our style headers (included by modify.cpp etc.) use C++17
 set_target_properties(lammps lmp PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
-set_source_files_properties(${BLOODLB_STYLE_SOURCES} PROPERTIES COMPILE_OPTIONS "-O3;${BLOODLB_ARCH_FLAGS}")
+# source properties are per directory: they must be set where the lammps target lives
 if(BLOODLB_SANITIZE)
-  # source properties are per directory: these must be set where the lammps target lives
-  set_source_files_properties(${BLOODLB_STYLE_SOURCES} TARGET_DIRECTORY lammps PROPERTIES
-                              COMPILE_OPTIONS "${BLOODLB_SANITIZE_COMPILE}")
+  set(BLOODLB_STYLE_COMPILE "${BLOODLB_SANITIZE_COMPILE}")
+else()
+  set(BLOODLB_STYLE_COMPILE "-O3;${BLOODLB_ARCH_FLAGS}")
 endif()
+set_source_files_properties(${BLOODLB_STYLE_SOURCES} TARGET_DIRECTORY lammps PROPERTIES
+                            COMPILE_OPTIONS "${BLOODLB_STYLE_COMPILE}")
 
 enable_testing()
 add_subdirectory(unittest)
