@@ -44,7 +44,11 @@ add_test(NAME tools.np_correlation
 add_test(NAME tools.rbc_mesh_cli
          COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_rbc_mesh_cli.py
                  --tool $<TARGET_FILE:rbc_mesh> --workdir ${CMAKE_CURRENT_BINARY_DIR}/tools_rbc_mesh)
-set_tests_properties(tools.np_correlation tools.rbc_mesh_cli PROPERTIES ENVIRONMENT "${PY_ENV}")
+# tools: the fluid's scaling model (its grid against LAMMPS's own choice)
+add_test(NAME tools.scaling_model
+         COMMAND ${BLOODLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_scaling_model.py
+                 --lmp $<TARGET_FILE:lmp> --workdir ${CMAKE_CURRENT_BINARY_DIR}/tools_scaling_model)
+set_tests_properties(tools.np_correlation tools.rbc_mesh_cli tools.scaling_model PROPERTIES ENVIRONMENT "${PY_ENV}")
 
 # membrane styles (bond wlc/pow, angle bloodlb/area, dihedral bloodlb/bending, fix bloodlb/cell,
 # atom_style bloodlb/membrane): each driver builds its cell with the mesh tool at test time
