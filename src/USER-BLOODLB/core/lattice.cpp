@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <algorithm>
 #include <cstring>
+#include <sys/mman.h>
 #include <new>
 #include <stdexcept>
 #include <utility>
@@ -18,10 +19,18 @@ void AlignedFree::operator()(double *p) const { std::free(p); }
 
 AlignedArray aligned_alloc_doubles(std::size_t n)
 {
-  std::size_t bytes = ((n * sizeof(double) + 63) / 64) * 64;
-  void *p = std::aligned_alloc(64, bytes ? bytes : 64);
+  // Large arrays (the populations, the coupled fields) go on 2 MB pages where the kernel allows
+  // it (transparent huge pages in madvise mode): fewer TLB misses for the sweep's 38 streams.
+  constexpr std::size_t huge = std::size_t(2) << 20;
+  const bool big = n * sizeof(double) >= 2 * huge;
+  const std::size_t align = big ? huge : 64;
+  std::size_t bytes = ((n * sizeof(double) + align - 1) / align) * align;
+  void *p = std::aligned_alloc(align, bytes ? bytes : 64);
   if (!p) throw std::bad_alloc();
-  std::memset(p, 0, bytes);
+#ifdef MADV_HUGEPAGE
+  if (big) madvise(p, bytes, MADV_HUGEPAGE);    // advice only: failure changes nothing
+#endif
+  std::memset(p, 0, bytes);    // first touch: the pages are allocated here
   return AlignedArray(static_cast<double *>(p));
 }
 
