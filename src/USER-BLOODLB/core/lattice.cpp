@@ -118,8 +118,9 @@ template <int q, typename T> inline void add_momentum(T v, T &jx, T &jy, T &jz)
 // Guo forcing. Returns the post-collision populations in out[], and rho and u^2 for the watch.
 // Forced inline: GCC leaves the per-node-force variant out of line otherwise, and then passes
 // the 19 vectors through memory.
-template <typename T, int FMODE, std::size_t... QS>
-[[gnu::always_inline]] inline void collide_node(const T (&fq)[Q], T (&out)[Q], T &rho_o, T &u2_o, double omega, double pref,
+// O (the rate and the prefactor) is double for one rate per sweep, T for a rate per node.
+template <typename T, int FMODE, typename O, std::size_t... QS>
+[[gnu::always_inline]] inline void collide_node(const T (&fq)[Q], T (&out)[Q], T &rho_o, T &u2_o, O omega, O pref,
                          T gx, T gy, T gz, std::index_sequence<QS...>)
 {
   const T rho = (fq[QS] + ...);
@@ -190,6 +191,20 @@ inline vd load(const double *p)
   return v;
 }
 inline void store(double *p, vd v) { std::memcpy(p, &v, sizeof(vd)); }
+inline double lane0(vd v)
+{
+  double d;
+  std::memcpy(&d, &v, sizeof d);
+  return d;
+}
+// W phase bytes to a lane mask and the lanes' rate: a select, so a node of phase 1 gets
+// omega_in's exact bits (a blend omega + p (omega_in - omega) would not)
+template <typename V> inline V phase_omega(const unsigned char *p, V om_out, V om_in)
+{
+  V ph;
+  for (int l = 0; l < W; ++l) ph[l] = p[l];
+  return ph != 0.0 ? om_in : om_out;
+}
 
 template <std::size_t... QS>
 inline void load_all(const double *const *src, std::size_t i, vd (&fq)[Q], std::index_sequence<QS...>)
@@ -223,11 +238,12 @@ template <int SIGN> inline void capture_store_scalar(double *buf, const double (
 
 }    // namespace
 
-template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
+template <int FMODE, bool NT, bool VOUT, bool PHASE> StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
 {
   StepStats st;
   const double omega = fc.omega;
   const double pref = 1.0 - 0.5 * omega;
+  const double omega_in = fc.omega_in;
   const int nx = n_[0], ny = n_[1], nz = n_[2];
   double rmin = 1e300, u2max = 0.0;
   long nbad = 0;
@@ -255,6 +271,7 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
       const double *fx = FMODE == 2 ? fc.field[0] + base : nullptr;
       const double *fy = FMODE == 2 ? fc.field[1] + base : nullptr;
       const double *fz = FMODE == 2 ? fc.field[2] + base : nullptr;
+      const unsigned char *ph = PHASE ? fc.phase + base : nullptr;
       // position of row (j,k) in an x face message, whose rows run over y = -1..ny
       double *cap_lo = xcap ? xcap_[0].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
       double *cap_hi = xcap ? xcap_[1].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
@@ -281,7 +298,12 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
             gy += load(fy + i);
             gz += load(fz + i);
           }
-          collide_node<vd, FMODE>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+          if constexpr (PHASE) {
+            const vd om = phase_omega(ph + i, vd{} + omega, vd{} + omega_in);
+            collide_node<vd, FMODE>(fq, out, rho, u2, om, 1.0 - 0.5 * om, gx, gy, gz, seq);
+          } else {
+            collide_node<vd, FMODE>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+          }
           if constexpr (VOUT) {
             vd r, jx, jy, jz;
             post_moments(out, r, jx, jy, jz, seq);
@@ -321,22 +343,35 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
         }
       }
       for (; i < nx; ++i) {
-        double fq[Q], out[Q], rho, u2;
-        for (int q = 0; q < Q; ++q) fq[q] = src[q][i];
-        double gx = fc.g[0], gy = fc.g[1], gz = fc.g[2];
+        // the row's last nx % W nodes go through the vector body on broadcast lanes: the
+        // compiler contracts a*b+c into FMAs differently in a scalar copy of the body, and a
+        // node's bits would then depend on where it falls in its row (on the x split, and on
+        // whether the contrast's per-node rate is on)
+        vd fq[Q], vout[Q], vrho, vu2;
+        for (int q = 0; q < Q; ++q) fq[q] = vd{} + src[q][i];
+        double sgx = fc.g[0], sgy = fc.g[1], sgz = fc.g[2];
         if constexpr (FMODE == 2) {
-          gx += fx[i];
-          gy += fy[i];
-          gz += fz[i];
+          sgx += fx[i];
+          sgy += fy[i];
+          sgz += fz[i];
         }
-        collide_node<double, FMODE>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+        const vd gx = vd{} + sgx, gy = vd{} + sgy, gz = vd{} + sgz;
+        if constexpr (PHASE) {
+          const vd om = vd{} + (ph[i] ? omega_in : omega);
+          collide_node<vd, FMODE>(fq, vout, vrho, vu2, om, 1.0 - 0.5 * om, gx, gy, gz, seq);
+        } else {
+          collide_node<vd, FMODE>(fq, vout, vrho, vu2, omega, pref, gx, gy, gz, seq);
+        }
+        double out[Q];
+        for (int q = 0; q < Q; ++q) out[q] = lane0(vout[q]);
+        const double rho = lane0(vrho), u2 = lane0(vu2);
         if constexpr (VOUT) {
-          double r, jx, jy, jz;
-          post_moments(out, r, jx, jy, jz, seq);
-          const double s = vscale / r;
-          ux[i] = (jx - 0.5 * gx) * s;
-          uy[i] = (jy - 0.5 * gy) * s;
-          uz[i] = (jz - 0.5 * gz) * s;
+          vd r, jx, jy, jz;
+          post_moments(vout, r, jx, jy, jz, seq);
+          const vd sc = (vd{} + vscale) / r;
+          ux[i] = lane0((jx - 0.5 * gx) * sc);
+          uy[i] = lane0((jy - 0.5 * gy) * sc);
+          uz[i] = lane0((jz - 0.5 * gz) * sc);
         }
         for (int q = 0; q < Q; ++q) dst[q][i] = out[q];
         if (xwrap) {
@@ -361,9 +396,15 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
   return st;
 }
 
-template <int FMODE, bool NT> StepStats Lattice::sweep_with(const Forcing &fc, const VelocityOut *vo)
+template <int FMODE, bool NT, bool PHASE> StepStats Lattice::sweep_with(const Forcing &fc, const VelocityOut *vo)
 {
-  return vo ? sweep<FMODE, NT, true>(fc, vo) : sweep<FMODE, NT, false>(fc, nullptr);
+  return vo ? sweep<FMODE, NT, true, PHASE>(fc, vo) : sweep<FMODE, NT, false, PHASE>(fc, nullptr);
+}
+
+// the contrast is chosen once per sweep: without a phase field the kernel is the one-rate one
+template <int FMODE, bool NT> StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
+{
+  return fc.phase ? sweep_with<FMODE, NT, true>(fc, vo) : sweep_with<FMODE, NT, false>(fc, vo);
 }
 
 StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
@@ -373,11 +414,11 @@ StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
   if (fc.field[0] || fc.field[1] || fc.field[2]) {
     if (!(fc.field[0] && fc.field[1] && fc.field[2]))
       throw std::invalid_argument("force field needs all three components");
-    return nt_ ? sweep_with<2, true>(fc, vo) : sweep_with<2, false>(fc, vo);
+    return nt_ ? sweep_phase<2, true>(fc, vo) : sweep_phase<2, false>(fc, vo);
   }
   if (fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0)
-    return nt_ ? sweep_with<1, true>(fc, vo) : sweep_with<1, false>(fc, vo);
-  return nt_ ? sweep_with<0, true>(fc, vo) : sweep_with<0, false>(fc, vo);
+    return nt_ ? sweep_phase<1, true>(fc, vo) : sweep_phase<1, false>(fc, vo);
+  return nt_ ? sweep_phase<0, true>(fc, vo) : sweep_phase<0, false>(fc, vo);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -45,6 +45,11 @@ struct Forcing {
   double omega = 1.0;              // 1/tau
   double g[3] = {0.0, 0.0, 0.0};   // uniform force density (lattice units)
   const double *field[3] = {nullptr, nullptr, nullptr};    // optional per-node force density
+  // Viscosity contrast (optional): a phase byte per node in the populations' layout (idx()),
+  // 0 relaxes with omega, 1 with omega_in, and the Guo prefactor 1 - omega/2 follows the node's
+  // rate. Without it the sweep has no per-node rate at all.
+  const unsigned char *phase = nullptr;
+  double omega_in = 1.0;
 };
 
 // Optional output of the sweep: the fluid velocity of the new state at every interior node,
@@ -144,8 +149,9 @@ class Lattice {
   bool xwrap_ = false, xhalo_current_ = false;
   bool xcapture_ = false, xcap_current_ = false;
   std::vector<double> xcap_[2];
-  template <int FMODE, bool NT, bool VOUT> StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
-  template <int FMODE, bool NT> StepStats sweep_with(const Forcing &forcing, const VelocityOut *vout);
+  template <int FMODE, bool NT, bool VOUT, bool PHASE> StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
+  template <int FMODE, bool NT, bool PHASE> StepStats sweep_with(const Forcing &forcing, const VelocityOut *vout);
+  template <int FMODE, bool NT> StepStats sweep_phase(const Forcing &forcing, const VelocityOut *vout);
 
  public:
   // for benchmarks and tests: force or forbid streaming stores
