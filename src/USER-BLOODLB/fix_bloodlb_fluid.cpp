@@ -281,7 +281,15 @@ void FixBloodlbFluid::set_tau()
     error->warning(FLERR, "Fix bloodlb/fluid: tau = {:.6g} is close to 1/2; BGK is marginally stable "
                           "there, expect oscillations at high lattice Mach numbers", tau_);
   forcing_.omega = 1.0 / tau_;
+  forcing_.omega_in = 1.0 / (0.5 + lambda_ * (tau_ - 0.5));
   for (int d = 0; d < 3; ++d) forcing_.g[d] = lu_.force_density_to_lattice(body_force_[d]);
+}
+
+void FixBloodlbFluid::set_contrast(const unsigned char *phase, double lambda)
+{
+  forcing_.phase = phase;
+  lambda_ = lambda;
+  forcing_.omega_in = 1.0 / (0.5 + lambda_ * (tau_ - 0.5));
 }
 
 double FixBloodlbFluid::shear_velocity() const
@@ -301,6 +309,8 @@ void FixBloodlbFluid::init()
     error->all(FLERR, "Fix bloodlb/fluid requires run_style verlet");
   check_timestep();
   check_other_fixes();
+  // a fix bloodlb/contrast sets it again in its setup; an unfixed one must not leave its array
+  set_contrast(nullptr, 1.0);
   set_tau();
   mach_warned_ = false;
 }
@@ -762,9 +772,18 @@ double FixBloodlbFluid::compute_vector(int i)
 
 void FixBloodlbFluid::write_vtk()
 {
-  std::vector<double> local, global;
+  std::vector<double> local, global, inside;
   field_moments(local);
   grid_->gather(local.data(), 4, global);
+  if (forcing_.phase) {    // fix bloodlb/contrast: 1 at nodes inside a cell
+    const LB &lat = grid_->lattice();
+    std::vector<double> ph;
+    ph.reserve((std::size_t) lat.nx() * lat.ny() * lat.nz());
+    for (int k = 0; k < lat.nz(); ++k)
+      for (int j = 0; j < lat.ny(); ++j)
+        for (int i = 0; i < lat.nx(); ++i) ph.push_back(forcing_.phase[lat.idx(i, j, k)]);
+    grid_->gather(ph.data(), 1, inside);
+  }
   if (comm->me != 0) return;
   const std::size_t n = (std::size_t) N_[0] * N_[1] * N_[2];
   const std::string name = fmt::format("{}.{}.vti", vtk_prefix_, update->ntimestep);
@@ -786,12 +805,16 @@ void FixBloodlbFluid::write_vtk()
       "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n"
       "        <DataArray type=\"Float64\" Name=\"density\" format=\"appended\" offset=\"0\"/>\n"
       "        <DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{10}\"/>\n"
+      "{11}"
       "      </PointData>\n"
       "    </Piece>\n"
       "  </ImageData>\n"
       "  <AppendedData encoding=\"raw\">\n_",
       N_[0] - 1, N_[1] - 1, N_[2] - 1, domain->boxlo[0] + 0.5 * dx_, domain->boxlo[1] + 0.5 * dx_,
-      domain->boxlo[2] + 0.5 * dx_, dx_, time, update->ntimestep, offset_used_, sizeof(uint64_t) + b1);
+      domain->boxlo[2] + 0.5 * dx_, dx_, time, update->ntimestep, offset_used_, sizeof(uint64_t) + b1,
+      inside.empty() ? std::string()
+                     : fmt::format("        <DataArray type=\"Float64\" Name=\"interior\" format=\"appended\" "
+                                   "offset=\"{}\"/>\n", 2 * sizeof(uint64_t) + b1 + b3));
   fwrite(head.data(), 1, head.size(), fp);
   fwrite(&b1, sizeof(b1), 1, fp);
   fwrite(global.data(), sizeof(double), n, fp);
@@ -800,6 +823,10 @@ void FixBloodlbFluid::write_vtk()
   for (std::size_t p = 0; p < n; ++p)
     for (int d = 0; d < 3; ++d) vec[3 * p + d] = global[(d + 1) * n + p];
   fwrite(vec.data(), sizeof(double), 3 * n, fp);
+  if (!inside.empty()) {
+    fwrite(&b1, sizeof(b1), 1, fp);
+    fwrite(inside.data(), sizeof(double), n, fp);
+  }
   const char tail[] = "\n  </AppendedData>\n</VTKFile>\n";
   fwrite(tail, 1, sizeof(tail) - 1, fp);
   fclose(fp);

@@ -57,6 +57,12 @@ class FixBloodlbFluid : public Fix {
   // over ranks and images, and act on the fluid in this step's collision.
   void request_force_field(const char *who);
   bool spread_force(const double *x, const double *f);
+  // Viscosity contrast (fix bloodlb/contrast): phase, one byte per node in the lattice layout
+  // (Lattice::idx), 1 inside a cell, relaxes with tau_in = 1/2 + lambda (tau - 1/2); the owner
+  // keeps it current, sets it in its setup (init() turns it off) and keeps it alive during the
+  // run. Also adds an 'interior' field to the .vti files.
+  void set_contrast(const unsigned char *phase, double lambda);
+  double contrast_lambda() const { return forcing_.phase ? lambda_ : 1.0; }
   // A fix that moves atoms of its group with the fluid calls this in its init: fix deform must
   // then remap velocities, not positions, for any of them (error otherwise).
   void require_velocity_remap(int groupbit, const char *who) const;
@@ -73,6 +79,7 @@ class FixBloodlbFluid : public Fix {
   int vtk_every_;
   std::string vtk_prefix_;
   double mach_warn_;
+  double lambda_ = 1.0;    // viscosity ratio inside cells (set_contrast)
 
   // state
   bloodlb::LatticeUnits lu_;
