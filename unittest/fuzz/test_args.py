@@ -106,6 +106,13 @@ STYLES = [
         ("fluid", [("fl", "id", "fluid")]),
         ("maxmove", [("0.2", "frac1", "maxmove")]),
     ], {"fluid"}, None),
+    ("fix bloodlb/contrast", IBM_SCENE, "fix ct all bloodlb/contrast", [
+        ("fluid", [("fl", "id", "fluid")]),
+        ("lambda", [("5", "pos", "lambda")]),
+        ("every", [("2", "int1", "every")]),
+        ("check", [("0", "int0", "check")]),
+        ("debug_leak", [("100", "int0", "debug_leak")]),
+    ], {"fluid", "lambda"}, None),
     ("compute bloodlb/cell", MEMBRANE_SCENE, "compute shape all bloodlb/cell", [
         ("shape", [("vertices", "word", "shape")]),
     ], set(), None),
