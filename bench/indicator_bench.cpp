@@ -204,6 +204,50 @@ int main()
                   (double) flagged / ((double) N[0] * N[1] * N[2]));
     }
     std::printf("fluid step of the box at %.2f ns per node: %.2f ms on one block\n", fluid_ns, fluid_step * 1e-6);
+
+    // 3. the contrast path (fix bloodlb/contrast): the same fluid step with these cells' phase
+    // bytes against the one-rate step, trials interleaved; and the pass that turns the
+    // indicator's cell IDs into phase bytes
+    Lattice L(N[0], N[1], N[2]);
+    IndicatorGrid g;
+    for (int d = 0; d < 3; ++d) {
+      g.global[d] = g.n[d] = N[d];
+      g.origin[d] = dx / 2;
+    }
+    g.dx = dx;
+    g.le_offset = 0.37 * N[0] * dx;
+    g.base = L.idx(0, 0, 0);
+    g.sy = L.idx(0, 1, 0) - g.base;
+    g.sz = L.idx(0, 0, 1) - g.base;
+    g.size = L.nodes_with_halo();
+    Indicator ind(g);
+    ind.compute(s.view());
+    std::vector<unsigned char> ph(g.size);
+    std::vector<double> tp, tplain, tcontrast;
+    for (int trial = 0; trial < 9; ++trial) {
+      const double t0 = seconds();
+      const int *cell = ind.cell();
+      for (std::size_t i = 0; i < ph.size(); ++i) ph[i] = cell[i] >= 0;
+      tp.push_back(seconds() - t0);
+    }
+    long inside = 0;
+    for (unsigned char p : ph) inside += p;
+    Forcing fc;
+    fc.omega = 1.0 / 0.8;
+    fc.omega_in = 1.0 / (0.5 + 5.0 * (0.8 - 0.5));
+    std::vector<double> scratch;
+    const double nodes = (double) N[0] * N[1] * N[2];
+    for (int trial = 0; trial < 18; ++trial) {
+      fc.phase = trial % 2 ? ph.data() : nullptr;
+      const double t0 = seconds();
+      exchange_periodic_le(L, 3.7, 0.01, scratch);
+      L.stream_collide(fc);
+      (trial % 2 ? tcontrast : tplain).push_back((seconds() - t0) * 1e9 / nodes);
+    }
+    const double plain = least(tplain), contrast = least(tcontrast), pass = least(tp) * 1e9 / nodes;
+    std::printf("bench contrast-sweep: plain_ns_per_node=%.2f contrast_ns_per_node=%.2f ratio=%.3f "
+                "phase_pass_ns_per_node=%.2f (%.3f of the plain step) inside_fraction=%.3f\n",
+                plain, contrast, contrast / plain, pass, pass / plain, inside / nodes);
   }
   return 0;
 }
