@@ -127,6 +127,10 @@ void FixBloodlbContrast::init()
   }
   phase_.assign(g.size, 0);
   build_mesh();
+  // a new run or a restart: from scratch, with the positions and tilt of now, so that the
+  // fluid's output at the run's first step (its setup) shows the cells too
+  refresh(domain->triclinic ? domain->xy : 0.0, true);
+  fluid_->set_contrast(phase_.data(), lambda_);
 }
 
 /* ----------------------------------------------------------------------
@@ -368,10 +372,8 @@ void FixBloodlbContrast::check()
 
 void FixBloodlbContrast::setup(int /*vflag*/)
 {
-  // a new run or a restart: from scratch, with the positions and tilt of now
-  const double tilt = domain->triclinic ? domain->xy : 0.0;
-  refresh(tilt, true);
-  // every fluid init forgets the contrast (this fix may be gone by then): set it for this run
+  // every fluid init forgets the contrast (this fix may be gone by the next run): the fluid's
+  // init may have come after this fix's
   fluid_->set_contrast(phase_.data(), lambda_);
 }
 

@@ -8,8 +8,9 @@ out of the shear plane so that its vertices cross that boundary as it turns.
    with the mesh volume (2%); a failure would end the run with an ERROR. The run must finish
    and the fix must report one check per step.
 2. The run really exercises the wrap: vertices changed their y image during it.
-3. The fluid's .vti interior field holds exactly the nodes the fix counts, and that count times
-   dx^3 is the volume of the final mesh (numpy, from the dumped unwrapped positions) within 2%.
+3. The fluid's .vti interior field holds exactly the nodes the fix counts (at the first and the
+   last step), and that count times dx^3 is the volume of the final mesh (numpy, from the dumped
+   unwrapped positions) within 2%.
 4. 1 rank and 2 ranks (1x2x1, the split at the sheared boundary and through the cell) flag the
    same number of nodes and move the vertices alike (to round-off: sums over ranks change
    order)."""
@@ -48,12 +49,13 @@ write_dump all custom end_{tag}.dump id xu yu zu iy modify sort id format float 
     d = read_dump(f"{a.workdir}/end_{tag}.dump")
     d0 = read_dump(f"{a.workdir}/start_{tag}.dump")
     x = np.stack([d[c] for c in ("xu", "yu", "zu")], axis=1)
-    return thermo(out)[-1], x, d["iy"], d0["iy"], read_vti(os.path.join(a.workdir, f"fl_{tag}.{STEPS}.vti"))
+    return (thermo(out)[-1], x, d["iy"], d0["iy"], read_vti(os.path.join(a.workdir, f"fl_{tag}.{STEPS}.vti")),
+            read_vti(os.path.join(a.workdir, f"fl_{tag}.0.vti")))
 
 
-t1, x1, iy1, iy01, v1 = run("1 1 1", 1)
+t1, x1, iy1, iy01, v1, v10 = run("1 1 1", 1)
 last = {k: t1[k][-1] for k in t1}
-ck.check(last["f_ct[3]"] == STEPS + 1, f"{last['f_ct[3]']:.0f} leak checks passed (one per step and the setup's)")
+ck.check(last["f_ct[3]"] == STEPS + 1, f"{last['f_ct[3]']:.0f} leak checks passed (one per step and the one at the start of the run)")
 ck.check(max(t1["f_ct[2]"]) <= 0.02, f"worst flagged-volume error {max(t1['f_ct[2]']):.4f} at a check (2%)")
 changed = int(np.sum(iy1 != iy01))
 ck.check(changed > 0 and len(set(iy1)) > 1,
@@ -75,12 +77,14 @@ inside = v1["interior"]
 n_vti = int(inside.sum())
 ck.check(set(np.unique(inside)) <= {0.0, 1.0}, "the interior field holds 0 and 1 only")
 ck.check(n_vti == last["f_ct[1]"], f"interior field: {n_vti} nodes, the fix counts {last['f_ct[1]']:.0f}")
+ck.check(int(v10["interior"].sum()) == t1["f_ct[1]"][0],
+         f"the .vti of the run's first step shows the cells too: {int(v10['interior'].sum())} nodes")
 ck.check(abs(n_vti * DX ** 3 / vol - 1) <= 0.02,
          f"interior volume {n_vti * DX ** 3:.3f} against the mesh volume {vol:.3f} (2%)")
 # the contrast changed the flow: the shape at lambda = 5 differs from a passive mesh's; that it
 # is the right physics is unittest/core's two-viscosity Couette test
 
-t2, x2, iy2, _, v2 = run("1 2 1", 2)
+t2, x2, iy2, _, v2, _ = run("1 2 1", 2)
 ck.check(np.array_equal(t2["f_ct[1]"], t1["f_ct[1]"]), f"2 ranks (1x2x1) flag the same node counts at every thermo step")
 err = np.abs(x2 - x1).max()
 ck.check(err <= 1e-9, f"2 ranks: vertex positions agree to {err:.2e} (1e-9)")
