@@ -33,7 +33,7 @@ namespace mb = bloodlb::membrane;
 
 FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), ka_(0.0), kv_(0.0), ncell_(0), ref_stale_(true), energy_(0.0),
-    fcell_(nullptr), nmax_(0)
+    fcell_(nullptr), nmax_(0), check_every_(100), vlimit_(0.0)
 {
   if (narg < 5)
     error->all(FLERR, "Illegal fix bloodlb/cell command: expected 'fix ID group bloodlb/cell "
@@ -45,7 +45,9 @@ FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
     p.need(iarg, narg, arg, 1);
     if (key == "ka") ka_ = p.real(key, arg[iarg + 1], nonnegative());
     else if (key == "kv") kv_ = p.real(key, arg[iarg + 1], nonnegative());
-    else p.unknown(arg[iarg], {"ka", "kv"});
+    else if (key == "check") check_every_ = p.integer(key, arg[iarg + 1], 0);
+    else if (key == "vlimit") vlimit_ = p.real(key, arg[iarg + 1], positive());
+    else p.unknown(arg[iarg], {"ka", "kv", "check", "vlimit"});
   }
   if (!p.given("ka") && !p.given("kv")) p.fail("give at least one of 'ka' and 'kv'");
 
@@ -60,6 +62,7 @@ FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
   virial_global_flag = 1;
   thermo_virial = 1;
   comm_reverse = 3;
+  comm_forward = 3;
   for (double &v : vec_) v = 0.0;
 }
 
@@ -284,6 +287,113 @@ void FixBloodlbCell::post_force(int vflag)
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++) f[i][d] += fcell_[i][d];
+
+  if (check_every_ > 0 && update->whichflag == 1 && update->ntimestep % check_every_ == 0)
+    check_cells();
+}
+
+/* ----------------------------------------------------------------------
+   instability checks (keywords check, vlimit): a cell's volume beyond vlimit, and an inverted
+   triangle, one whose normal points against the summed normals at its three vertices (the
+   local outward orientation its neighbours agree on; a star-shape test from the centroid
+   would flag the biconcave disc's dimple flanks). Runs after the forces, so fcell_ is free
+   to hold the vertex normals. Every rank ends in the same error->all: the volumes are
+   global already, the worst triangle is reduced (MINLOC) and its owner broadcasts it.
+------------------------------------------------------------------------- */
+
+void FixBloodlbCell::check_cells()
+{
+  const char *fix_it = "reduce the timestep, the shear rate (capillary number) or the load, or "
+                       "raise the membrane moduli (mu0, kd, kc; kv for the volume)";
+  if (vlimit_ > 0.0) {
+    int worst = 0;
+    double dev = 0.0;
+    for (int cell = 1; cell <= ncell_; cell++) {
+      if (A0_[cell] == 0.0) continue;
+      const double d = std::fabs(V_[cell] / V0_[cell] - 1.0);
+      if (d > dev) dev = d, worst = cell;
+    }
+    if (dev > vlimit_)
+      error->all(FLERR, "Fix bloodlb/cell: cell (molecule) {} has volume {:.8g}, {:+.3g}% from "
+                        "its rest volume {:.8g}, beyond vlimit {:.3g}% at step {}: {}",
+                 worst, V_[worst], 100.0 * (V_[worst] / V0_[worst] - 1.0), V0_[worst],
+                 100.0 * vlimit_, update->ntimestep, fix_it);
+  }
+
+  double **x = atom->x;
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) fcell_[i][0] = fcell_[i][1] = fcell_[i][2] = 0.0;
+  std::vector<double> nt(3 * tris_.size());
+  for (std::size_t k = 0; k < tris_.size(); k++) {
+    const Tri &t = tris_[k];
+    double e1[3], e2[3];
+    for (int d = 0; d < 3; d++) e1[d] = x[t.b][d] - x[t.a][d], e2[d] = x[t.c][d] - x[t.a][d];
+    double *n = &nt[3 * k];
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    for (int v : {t.a, t.b, t.c})
+      for (int d = 0; d < 3; d++) fcell_[v][d] += n[d];
+  }
+  comm->reverse_comm_fix(this);    // ghosts' shares to their owners
+  comm->forward_comm_fix(this);    // owners' sums back to the ghosts
+
+  struct {
+    double value;
+    int rank;
+  } loc = {1.0, comm->me}, glob;
+  std::size_t worst = 0;
+  for (std::size_t k = 0; k < tris_.size(); k++) {
+    const Tri &t = tris_[k];
+    const double *n = &nt[3 * k];
+    double s[3], ns = 0.0, nn = 0.0, ss = 0.0;
+    for (int d = 0; d < 3; d++) {
+      s[d] = fcell_[t.a][d] + fcell_[t.b][d] + fcell_[t.c][d];
+      ns += n[d] * s[d];
+      nn += n[d] * n[d];
+      ss += s[d] * s[d];
+    }
+    // cosine between the triangle's normal and its vertices' summed normals (-1 if degenerate)
+    const double c = (nn > 0.0 && ss > 0.0) ? ns / std::sqrt(nn * ss) : -1.0;
+    if (c < loc.value) loc.value = c, worst = k;
+  }
+  MPI_Allreduce(&loc, &glob, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  if (glob.value >= 0.0) return;
+  tagint who[4] = {0, 0, 0, 0};
+  if (comm->me == glob.rank) {
+    const Tri &t = tris_[worst];
+    who[0] = t.cell;
+    who[1] = atom->tag[t.a];
+    who[2] = atom->tag[t.b];
+    who[3] = atom->tag[t.c];
+  }
+  MPI_Bcast(who, 4, MPI_LMP_TAGINT, glob.rank, world);
+  error->all(FLERR, "Fix bloodlb/cell: cell (molecule) {} has an inverted triangle (atoms {} {} "
+                    "{}: its normal is at {:.1f} degrees to its vertices' mean normal) at step {}: {}",
+             who[0], who[1], who[2], who[3], std::acos(std::max(-1.0, glob.value)) * 180.0 / M_PI,
+             update->ntimestep, fix_it);
+}
+
+int FixBloodlbCell::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    buf[m++] = fcell_[j][0];
+    buf[m++] = fcell_[j][1];
+    buf[m++] = fcell_[j][2];
+  }
+  return m;
+}
+
+void FixBloodlbCell::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    fcell_[i][0] = buf[m++];
+    fcell_[i][1] = buf[m++];
+    fcell_[i][2] = buf[m++];
+  }
 }
 
 double FixBloodlbCell::compute_scalar()

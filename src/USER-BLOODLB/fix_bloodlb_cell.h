@@ -31,6 +31,8 @@ class FixBloodlbCell : public Fix {
   void min_post_force(int) override;
   double compute_scalar() override;
   double compute_vector(int) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
@@ -44,6 +46,8 @@ class FixBloodlbCell : public Fix {
   double energy_, vec_[8];
   double **fcell_;                   // per owned+ghost atom, reverse-communicated
   int nmax_;
+  int check_every_;                  // instability checks every this many steps (0: none)
+  double vlimit_;                    // largest |V/V0 - 1| allowed (0: no limit)
 
   struct Tri {
     int a, b, c;    // local indices (closest images to b, the owner) in the angle's order
@@ -56,6 +60,7 @@ class FixBloodlbCell : public Fix {
   void centroids(double **pos, bool unwrap, std::vector<double> &c);
   void triangle_positions(const Tri &t, double **pos, bool unwrap, const double *c, double p[3][3]);
   void compute_references();
+  void check_cells();
 };
 
 }    // namespace LAMMPS_NS

@@ -112,6 +112,8 @@ STYLES = [
     ("fix bloodlb/cell", MEMBRANE_SCENE, "fix cell all bloodlb/cell", [
         ("ka", [("4.9e-1", "nonneg", "ka")]),
         ("kv", [("9.0e1", "nonneg", "kv")]),
+        ("check", [("100", "int0", "check")]),
+        ("vlimit", [("0.5", "pos", "vlimit")]),
     ], set(), "fix cell all bloodlb/cell"),
     ("bond_coeff wlc/pow", MEMBRANE_SCENE, "bond_coeff 1", [
         ("mu0", [("6.3e-3", "pos", "mu0")]),
