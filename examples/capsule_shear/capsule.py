@@ -1,0 +1,184 @@
+"""A spherical capsule in Lees-Edwards shear: the scene, its membrane moduli, the theory it is
+compared with, and the reading of its deformation. Used by run.py here and by the test
+unittest/cells/test_capsule_shear.py (one place for all of them).
+
+Lattice units (units lj): dx = 1, dt = 1, density 1, viscosity mu = 1/6 (tau = 1). The capsule
+is a geodesic sphere (the icosphere of unittest/cells/celltest.py, 10 4^level + 2 vertices) of
+radius a, stress-free as built; membrane: bond_style wlc/pow (shear modulus mu0, area modulus
+2 mu0 at rest) + angle_style bloodlb/area (local area, k_d), no bending, no global area term; a
+volume term holds the volume against the immersed boundary's slow leak (it does not enter the
+deformation at first order: a volume-preserving l = 2 shape change does not change V).
+"""
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+for p in (os.path.join(ROOT, "python"), os.path.join(ROOT, "unittest", "fluid"),
+          os.path.join(ROOT, "unittest", "cells")):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+from bloodlb import run_lammps, thermo  # noqa: E402
+from celltest import icosphere  # noqa: E402
+
+MU = 1.0 / 6.0    # tau = 1 at dx = dt = 1
+X0 = 0.4545       # wlc/pow l0/lmax (the healthy cell's)
+
+
+def edges(tri):
+    e = set()
+    for t in tri:
+        for p, q in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+            e.add((min(p, q), max(p, q)))
+    return np.array(sorted(e))
+
+
+def dihedrals(tri):
+    """(i, j, k, l) for each edge j-k: triangles (i, j, k) and (k, j, l), both counter-clockwise
+    from outside (dihedral_style bloodlb/bending's order)."""
+    third = {}
+    for t in tri:
+        for r in range(3):
+            i, j, k = t[r], t[(r + 1) % 3], t[(r + 2) % 3]
+            third[(j, k)] = i    # directed edge j->k of (i, j, k)
+    out = []
+    for (j, k), i in third.items():
+        if j < k:
+            out.append((i, j, k, third[(k, j)]))
+    return np.array(out)
+
+
+def five_fold_z(x):
+    """The sphere turned so that an icosahedron vertex (a five-fold axis) lies on z, the
+    vorticity: the membrane then tank-treads about that axis and its pattern repeats every
+    72 degrees (MESH_PERIOD strains)."""
+    v = x[0] / np.linalg.norm(x[0])
+    ax = np.cross(v, [0.0, 0.0, 1.0])
+    s, c = np.linalg.norm(ax), v[2]
+    if s < 1e-12:
+        return x if c > 0 else -x
+    k = ax / s
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    R = np.eye(3) + s * K + (1 - c) * K @ K
+    return x @ R.T
+
+
+# A tank-treading capsule's membrane turns at gdot/2 (the sphere's rotation rate), so the mesh
+# comes back to itself after 2 pi / 5 / (gdot / 2) = 4 pi / 5 strains; D and the inclination
+# carry a mesh ripple of that period, which an average over whole periods removes.
+MESH_PERIOD = 4.0 * np.pi / 5.0
+
+
+def write_molecule(path, level, radius):
+    """The capsule's molecule file; returns (x, tri) of the rest shape (centred at 0)."""
+    x, tri = icosphere(level)
+    x = five_fold_z(x) * radius
+    e, d = edges(tri), dihedrals(tri)
+    with open(path, "w") as f:
+        f.write(f"# capsule: level-{level} icosphere, radius {radius}\n\n{len(x)} atoms\n{len(e)} bonds\n"
+                f"{len(tri)} angles\n{len(d)} dihedrals\n\nCoords\n\n")
+        f.write("".join(f"{n + 1} {p[0]!r} {p[1]!r} {p[2]!r}\n" for n, p in enumerate(x)))
+        f.write("\nTypes\n\n" + "".join(f"{n + 1} 1\n" for n in range(len(x))))
+        f.write("\nBonds\n\n" + "".join(f"{n + 1} 1 {p + 1} {q + 1}\n" for n, (p, q) in enumerate(e)))
+        f.write("\nAngles\n\n" + "".join(f"{n + 1} 1 {t[0] + 1} {t[1] + 1} {t[2] + 1}\n"
+                                         for n, t in enumerate(tri)))
+        f.write("\nDihedrals\n\n" + "".join(f"{n + 1} 1 {q[0] + 1} {q[1] + 1} {q[2] + 1} {q[3] + 1}\n"
+                                            for n, q in enumerate(d)))
+    return x, tri
+
+
+def affine_factor(x, tri):
+    """wlc/pow maps mu0 for a regular network of the mean rest edge <l>; a mesh of uneven edges
+    has the affine shear modulus mu0 (<l>/l_A)^2, l_A the edge of equilateral triangles of the
+    same total area (doc/bond_wlc_pow.rst, tools/network_shear_modulus.py)."""
+    e = edges(tri)
+    l = np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1)
+    area = 0.5 * np.linalg.norm(np.cross(x[tri[:, 1]] - x[tri[:, 0]], x[tri[:, 2]] - x[tri[:, 0]]),
+                                axis=1).sum()
+    l_a = np.sqrt(4.0 * area / (np.sqrt(3.0) * len(tri)))
+    return (l.mean() / l_a) ** 2
+
+
+def bbr_deformation(ca, ks_over_gs):
+    """Barthes-Biesel & Rallison (1981), first order in Ca = mu gdot a / G_s, any viscosity
+    ratio: D = (5/4) Ca (2 + nu_s) / (1 + nu_s), nu_s = (K_s - G_s) / (K_s + G_s) the surface
+    Poisson ratio; equivalently D = (5/8) Ca (3 + G_s / K_s)."""
+    return 0.625 * ca * (3.0 + 1.0 / ks_over_gs)
+
+
+def parameters(a, ca, re, level=3, ks_over_gs=3.0):
+    """Shear rate and membrane coefficients for capsule radius a (dx), capillary number Ca =
+    mu gdot a / G_s, Reynolds number Re = gdot a^2 / nu, area/shear modulus ratio K_s/G_s."""
+    x, tri = icosphere(level)
+    fac = affine_factor(x * a, tri)
+    gdot = re * (MU / 1.0) / a ** 2
+    gs = MU * gdot * a / ca
+    mu0 = gs / fac
+    # K_s = 2 G_s + k_d: the bond network's dilatation modulus is 2 mu0 at zero rest force
+    # (doc/bond_wlc_pow.rst), and the uneven edges' affine factor multiplies it as it does the
+    # shear modulus (both are sums of k_i l_i^2 per area); the local area term adds k_d exactly
+    kd = (ks_over_gs - 2.0) * gs
+    return dict(a=a, ca=ca, re=re, level=level, gdot=gdot, gs=gs, ks=ks_over_gs * gs, mu0=mu0,
+                kd=kd, factor=fac, nv=len(x))
+
+
+def scene(p, box, strains, every=50, extra=""):
+    """LAMMPS input (lattice units) for the capsule at the box centre, sheared for `strains`;
+    thermo: step, strain, D, inclination (shape volume), volume, area, omega_z."""
+    L = box
+    steps = int(round(strains / p["gdot"]))
+    steps -= steps % every
+    kv = 4.0 * p["ks"] / p["a"]    # doubles the isotropic stiffness; zero at first order in D
+    return f"""units lj
+atom_style bloodlb/membrane
+boundary p p p
+processors 1 * *
+region box prism 0 {L} 0 {L} 0 {L} 0 0 0
+create_box 1 box bond/types 1 angle/types 1 dihedral/types 1 extra/bond/per/atom 10 &
+  extra/angle/per/atom 10 extra/dihedral/per/atom 24 extra/special/per/atom 60
+molecule cap capsule{p['level']}.mol
+create_atoms 0 single {L / 2} {L / 2} {L / 2} mol cap 1 remap yes units box
+mass 1 1.0
+special_bonds lj/coul 0 1 1
+comm_modify cutoff {max(3.0, 4.0 * p['a'] / 2 ** p['level'])}
+atom_modify sort 0 0.0
+bond_style wlc/pow
+bond_coeff 1 mu0 {p['mu0']!r} kBT 1.0 x0 {X0} m 2
+angle_style bloodlb/area
+angle_coeff 1 kd {p['kd']!r}
+dihedral_style zero
+dihedral_coeff *
+fix cell all bloodlb/cell kv {kv!r}
+{extra}
+timestep 1.0
+fix fl all bloodlb/fluid dx 1.0 viscosity {MU!r} density 1.0 init couette
+fix ibm all bloodlb/ibm fluid fl
+fix shear all deform 1 xy erate {p['gdot']!r} remap v
+compute c all bloodlb/cell shape volume
+variable strain equal step*{p['gdot']!r}
+thermo_style custom step v_strain c_c[1][15] c_c[1][16] c_c[1][18] c_c[1][17] c_c[1][9]
+thermo_modify format float %.10g
+thermo {every}
+run {steps}
+"""
+
+
+def run(lmp, workdir, p, box, strains, name, every=50):
+    os.makedirs(workdir, exist_ok=True)
+    write_molecule(os.path.join(workdir, f"capsule{p['level']}.mol"), p["level"], p["a"])
+    out = run_lammps(lmp, workdir, scene(p, box, strains, every), name)
+    t = thermo(out)[-1]
+    return dict(strain=t["v_strain"], D=t["c_c[1][15]"], theta=t["c_c[1][16]"],
+                volume=t["c_c[1][18]"], area=t["c_c[1][17]"], omega=t["c_c[1][9]"], out=out)
+
+
+def steady(series, periods=1):
+    """Mean of D and theta over the last `periods` mesh periods, and as a check that the run
+    is steady, the change of D over the last period at the same mesh phase (its end against
+    one period earlier), relative to the mean."""
+    s, d, th = series["strain"], series["D"], series["theta"]
+    sel = s >= s[-1] - periods * MESH_PERIOD
+    drift = (d[-1] - np.interp(s[-1] - MESH_PERIOD, s, d)) / d[sel].mean()
+    return dict(D=d[sel].mean(), theta=th[sel].mean(), drift=drift)
