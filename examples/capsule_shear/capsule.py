@@ -20,7 +20,7 @@ for p in (os.path.join(ROOT, "python"), os.path.join(ROOT, "unittest", "fluid"),
           os.path.join(ROOT, "unittest", "cells")):
     if p not in sys.path:
         sys.path.insert(0, p)
-from bloodlb import run_lammps, thermo  # noqa: E402
+from bloodlb import HASIMOTO, run_lammps, thermo  # noqa: E402
 from celltest import icosphere  # noqa: E402
 
 MU = 1.0 / 6.0    # tau = 1 at dx = dt = 1
@@ -182,3 +182,59 @@ def steady(series, periods=1):
     sel = s >= s[-1] - periods * MESH_PERIOD
     drift = (d[-1] - np.interp(s[-1] - MESH_PERIOD, s, d)) / d[sel].mean()
     return dict(D=d[sel].mean(), theta=th[sel].mean(), drift=drift)
+
+
+def hasimoto_velocity(force, ah, box):
+    """Terminal velocity of a sphere of radius ah pulled by `force` through a periodic cube of
+    side `box` whose net force is balanced by a uniform pressure gradient (Hasimoto 1959)."""
+    x = ah / box
+    return force / (6 * np.pi * MU * ah) * (1 - HASIMOTO * x + 4.19 * x ** 3 - 27.4 * x ** 6)
+
+
+def hydrodynamic_radius(lmp, workdir, p, box, steps=1000, force=2.0e-4):
+    """The capsule's hydrodynamic radius in the lattice: pulled through the resting periodic
+    fluid by `force` spread over its vertices (fix addforce), the fluid's net force balanced by
+    a uniform body force, its steady centre velocity inverted through hasimoto_velocity."""
+    os.makedirs(workdir, exist_ok=True)
+    write_molecule(os.path.join(workdir, f"capsule{p['level']}.mol"), p["level"], p["a"])
+    s = scene(p, box, 1.0).split("timestep")[0] + f"""timestep 1.0
+fix fl all bloodlb/fluid dx 1.0 viscosity {MU!r} density 1.0 force {-force / box ** 3!r} 0 0
+fix ibm all bloodlb/ibm fluid fl
+fix push all addforce {force / p['nv']!r} 0 0
+compute c all bloodlb/cell
+thermo_style custom step c_c[1][4]
+thermo_modify format float %.12g
+thermo 100
+run {steps}
+"""
+    u = thermo(run_lammps(lmp, workdir, s, "drag"))[-1]["c_c[1][4]"][-1]
+    lo, hi = 0.5 * p["a"], 2.0 * p["a"]    # the mobility falls monotonically with the radius here
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if hasimoto_velocity(force, mid, box) > u else (lo, mid)
+    return 0.5 * (lo + hi), u
+
+
+def affine_moduli(lmp, workdir, p, eps=1.0e-3):
+    """The membrane's area and shear moduli on this mesh, measured without fluid: the energy of
+    two small affine deformations of the rest sphere (both exact l <= 2 fields of linear
+    membrane elasticity, so no fit): a dilation x -> (1 + e) x, E = 2 A K e^2, and a traceless
+    strain x -> x + e (x, -y, 0), E = (4 A / 15) (K/2 + 3 G) e^2, A the mesh's area.
+    Returns (K, G). Affine: the network's nodes are not relaxed, which can only lower G."""
+    os.makedirs(workdir, exist_ok=True)
+    x, tri = write_molecule(os.path.join(workdir, f"capsule{p['level']}.mol"), p["level"], p["a"])
+    area = 0.5 * np.linalg.norm(np.cross(x[tri[:, 1]] - x[tri[:, 0]], x[tri[:, 2]] - x[tri[:, 0]]),
+                                axis=1).sum()
+    box = 8 * p["a"]
+    c = box / 2
+    base = scene(p, box, 1.0).split("timestep")[0].replace(f"kv {4.0 * p['ks'] / p['a']!r}", "kv 0")
+    e = {}
+    for mode, (vx, vy, vz) in (("rest", ("0", "0", "0")), ("dil", (f"{eps}*(x-{c})", f"{eps}*(y-{c})", f"{eps}*(z-{c})")),
+                               ("dev", (f"{eps}*(x-{c})", f"-{eps}*(y-{c})", "0"))):
+        s = base + (f"variable dx atom {vx}\nvariable dy atom {vy}\nvariable dz atom {vz}\n"
+                    "displace_atoms all move v_dx v_dy v_dz\nthermo_style custom step pe\n"
+                    "thermo_modify norm no format float %.17g\nrun 0\n")
+        e[mode] = thermo(run_lammps(lmp, workdir, s, f"moduli_{mode}"))[-1]["PotEng"][0]
+    K = (e["dil"] - e["rest"]) / (2 * area * eps ** 2)
+    G = ((e["dev"] - e["rest"]) / (4 * area / 15 * eps ** 2) - K / 2) / 3
+    return K, G

@@ -26,7 +26,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.normpath(os.path.join(HERE, "..", "..", "examples", "capsule_shear")))
 import capsule  # noqa: E402
-from bloodlb import HASIMOTO, dump_columns  # noqa: E402
+from bloodlb import dump_columns  # noqa: E402
 from lbtest import Checks, run_lammps, thermo  # noqa: E402
 from mbtest import parse_args  # noqa: E402
 
@@ -76,31 +76,8 @@ write_dump all custom {tag}.dump id mol xu yu zu fx fy fz modify sort id format 
 A, BOX = 4.0, 32
 p = capsule.parameters(A, 0.01, 0.01)
 capsule.write_molecule(os.path.join(a.workdir, "capsule3.mol"), 3, A)
+ah, u = capsule.hydrodynamic_radius(a.lmp, os.path.join(a.workdir, "drag"), p, BOX)
 head = capsule.scene(p, BOX, 1.0).split("timestep")[0]
-FTOT = 2.0e-4
-s = head + f"""timestep 1.0
-fix fl all bloodlb/fluid dx 1.0 viscosity {capsule.MU!r} density 1.0 force {-FTOT / BOX ** 3!r} 0 0
-fix ibm all bloodlb/ibm fluid fl
-fix push all addforce {FTOT / p['nv']!r} 0 0
-compute c all bloodlb/cell
-thermo_style custom step c_c[1][4]
-thermo_modify format float %.12g
-thermo 100
-run 1000
-"""
-u = thermo(run_lammps(a.lmp, a.workdir, s, "drag"))[-1]["c_c[1][4]"][-1]
-
-
-def hasimoto(ah):
-    x = ah / BOX
-    return FTOT / (6 * np.pi * capsule.MU * ah) * (1 - HASIMOTO * x + 4.19 * x ** 3 - 27.4 * x ** 6)
-
-
-lo, hi = 0.5 * A, 2.0 * A    # bisection: the mobility falls monotonically with a_h here
-for _ in range(80):
-    mid = 0.5 * (lo + hi)
-    lo, hi = (mid, hi) if hasimoto(mid) > u else (lo, mid)
-ah = 0.5 * (lo + hi)
 print(f"drag: U = {u:.6e}, hydrodynamic radius a_h = {ah:.4f} = {ah / A:.4f} a")
 ck.check(A < ah < A + 1.0, f"a_h = {ah:.3f} dx between a = {A} and a + 1 dx (the trilinear stencil's reach)")
 s = head + f"""timestep 1.0
