@@ -11,7 +11,9 @@ its 45 degree limit. doc/cells_validation.rst has the results and their discussi
   run.py                   Ca = 0.0125 ... 0.3 at a = 4 (the log of Ca = 0.05 is kept here)
   run.py --resolutions     Ca = 0.025 at a = 4, 6, 8: D/D_theory against 1/a, extrapolated
   run.py --ca 0.05 --a 4   any other case
-Other logs go to --scratch (default build/capsule_shear).
+  run.py --plot-only       redraw doc/img/capsule_shear.png from capsule_shear.csv
+The sweep writes capsule_shear.csv here (the one kept is of the default sweep) and draws
+doc/img/capsule_shear.png. Other logs go to --scratch (default build/capsule_shear).
 """
 import argparse
 import datetime
@@ -27,6 +29,39 @@ import capsule  # noqa: E402
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.normpath(os.path.join(here, "..", ".."))
+CSV = os.path.join(here, "capsule_shear.csv")
+PNG = os.path.join(root, "doc", "img", "capsule_shear.png")
+FIELDS = ("a", "ca", "ks", "D", "Dth", "ratio", "theta", "drift", "dV", "wall")
+
+
+def write_csv(rows):
+    with open(CSV, "w") as f:
+        f.write(",".join(FIELDS) + "\n")
+        for r in rows:
+            f.write(",".join(f"{r[k]:.6g}" for k in FIELDS) + "\n")
+
+
+def plot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = np.genfromtxt(CSV, delimiter=",", names=True)
+    ks = rows["ks"][0]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.6))
+    c = np.linspace(0, rows["ca"].max() * 1.05, 50)
+    ax.plot(c, capsule.bbr_deformation(c, ks), "k-", label="Barthes-Biesel & Rallison 1981")
+    ax.plot(rows["ca"], rows["D"], "o", label=f"a = {rows['a'][0]:g} dx (vertex radius)")
+    ax.set_xlabel("Ca = mu gdot a / G_s")
+    ax.set_ylabel("Taylor deformation D")
+    ax.legend(fontsize=8)
+    bx.plot(rows["ca"], rows["theta"], "o")
+    bx.axhline(45, color="k", lw=0.8)
+    bx.set_xlabel("Ca")
+    bx.set_ylabel("inclination (degrees)")
+    fig.suptitle(f"capsule in Lees-Edwards shear, K_s = {ks:g} G_s, lambda = 1, Re = 0.1", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(PNG, dpi=110)
+    print("wrote", PNG)
 
 
 def case(lmp, scratch, a, ca, re, strains, ks, keep=False):
@@ -63,7 +98,11 @@ def main():
     ap.add_argument("--ks", type=float, default=3.0, help="K_s / G_s")
     ap.add_argument("--strains", type=float, default=5.0)
     ap.add_argument("--resolutions", action="store_true")
+    ap.add_argument("--plot-only", action="store_true")
     a = ap.parse_args()
+    if a.plot_only:
+        plot()
+        return
     rows = []
     if a.resolutions:
         for rad in (4.0, 6.0, 8.0):
@@ -83,6 +122,9 @@ def main():
         show(rows[-1:])
     print()
     show(rows)
+    if a.ca == ap.get_default("ca") and a.a == 4.0:
+        write_csv(rows)
+        plot()
 
 
 if __name__ == "__main__":
