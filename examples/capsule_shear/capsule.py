@@ -108,6 +108,22 @@ def bbr_deformation(ca, ks_over_gs):
     return 0.625 * ca * (3.0 + 1.0 / ks_over_gs)
 
 
+def linear_response(ca, ks_over_gs):
+    """(D, inclination in degrees) of the linear membrane dynamics with the rotation kept, at
+    lambda = 1: in the frame turning with the vorticity the strain rotates at gdot, and the
+    l = 2 displacement, normal a (n.A.n) and tangential a (1 - nn) B n, relaxes under the
+    Stokes single layer of the sphere acting on its elastic load. That operator on l = 2 fields
+    follows from two exact results (a rigid sphere's traction 5 mu E.n; Taylor's lambda = 1
+    drop, D = 35/32 Ca): S[Y n] = a/(35 mu) (4 Y n + grad Y), S[grad Y] = a/(35 mu) (6 Y n +
+    5 grad Y). Its steady state is Barthes-Biesel & Rallison's D at first order, and its phase
+    lag the O(Ca) inclination deficit (115.7 degrees x Ca for K_s = 3 G_s)."""
+    g, e = 1.0 / ca, 0.5    # G_s / (mu a) in units of gdot; strain rate amplitude gdot / 2
+    k = ks_over_gs * g
+    M = np.array([[-4 * k / 35, 6 * k / 35 - 12 * g / 35], [12 * k / 35, -18 * k / 35 - 20 * g / 35]])
+    amp = np.linalg.solve(1j * np.eye(2) - M, np.array([1.0, 1.0])) * 1j * e
+    return abs(amp[0]), np.degrees(np.angle(amp[0])) / 2
+
+
 def parameters(a, ca, re, level=3, ks_over_gs=3.0):
     """Shear rate and membrane coefficients for capsule radius a (dx), capillary number Ca =
     mu gdot a / G_s, Reynolds number Re = gdot a^2 / nu, area/shear modulus ratio K_s/G_s."""

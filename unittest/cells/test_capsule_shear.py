@@ -21,8 +21,12 @@ the viscosity ratio): D = (5/8) Ca (3 + G_s/K_s), inclination 45 degrees - O(Ca)
    (Not asserted: the theory's dependence on K_s. D(K_s = 2 G_s) / D(K_s = 3 G_s) should be
    (3 + 1/2) / (3 + 1/3) = 1.05; measured 1.015 at Ca 0.025 and 1.020 at 0.05, not understood
    yet, see doc/cells_validation.rst.)
-4. Inclination below 45 degrees with an O(Ca) deficit: (45 - theta(0.025)) / (45 - theta(0.05))
-   = 1/2 within 0.1.
+4. Inclination: the linear membrane dynamics with the rotation kept (capsule.linear_response:
+   the l = 2 relaxation under the sphere's single layer, whose phase lag behind the rotating
+   strain is the O(Ca) correction to 45 degrees, 115.7 degrees x Ca for K_s = 3 G_s) at Ca_h:
+   the measured deficit 45 - theta within 15% of the theory's at Ca = 0.025 and 0.05
+   (measured -8%; the mesh ripple of theta is about 0.3 degrees, 10% of the deficit at 0.025,
+   and a_h carries 2%).
 5. Volume kept within 0.5% and D steady: its change over the last mesh period (4 pi / 5 strains,
    the membrane's tank-treading bringing the mesh back to itself) below 3%.
 """
@@ -64,8 +68,10 @@ th = capsule.bbr_deformation(0.025, 3.0) * ah / A
 r1 = res[(0.025, 3.0)]["D"] / th
 ck.check(abs(r1 - 1) <= 0.05, f"D / D_BBR(Ca_h) at Ca 0.025: {r1:.4f} (5%; against the vertex radius "
          f"{r1 * ah / A:.4f})")
-t1, t2 = res[(0.05, 3.0)]["theta"], res[(0.025, 3.0)]["theta"]
-q = (45 - t2) / (45 - t1)
-ck.check(t1 < 45 and t2 < 45 and abs(q - 0.5) <= 0.1,
-         f"inclination {t1:.2f} (Ca 0.05), {t2:.2f} (Ca 0.025) deg: deficit ratio {q:.3f} (1/2 within 0.1)")
+for ca in (0.025, 0.05):
+    th_meas = res[(ca, 3.0)]["theta"]
+    th_lin = capsule.linear_response(ca * ah / A, 3.0)[1]
+    q = (45 - th_meas) / (45 - th_lin)
+    ck.check(abs(q - 1) <= 0.15, f"inclination at Ca {ca}: {th_meas:.2f} deg, theory at Ca_h {th_lin:.2f}: "
+             f"deficit ratio {q:.3f} (15%)")
 ck.finish()
