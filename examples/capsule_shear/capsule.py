@@ -181,10 +181,10 @@ run {steps}
 """
 
 
-def run(lmp, workdir, p, box, strains, name, every=50):
+def run(lmp, workdir, p, box, strains, name, every=50, timeout=1200):
     os.makedirs(workdir, exist_ok=True)
     write_molecule(os.path.join(workdir, f"capsule{p['level']}.mol"), p["level"], p["a"])
-    out = run_lammps(lmp, workdir, scene(p, box, strains, every), name)
+    out = run_lammps(lmp, workdir, scene(p, box, strains, every), name, timeout=timeout)
     t = thermo(out)[-1]
     return dict(strain=t["v_strain"], D=t["c_c[1][15]"], theta=t["c_c[1][16]"],
                 volume=t["c_c[1][18]"], area=t["c_c[1][17]"], omega=t["c_c[1][9]"], out=out)

@@ -73,7 +73,8 @@ def case(lmp, scratch, a, ca, re, strains, ks, keep=False):
     name = f"capsule_a{a:g}_ca{ca:g}_k{ks:g}"
     work = os.path.join(scratch, name)
     t0 = time.time()
-    r = capsule.run(lmp, work, p, int(round(8 * a)), strains, "capsule")
+    # a = 8 takes about an hour on a busy machine: no time limit but the user's
+    r = capsule.run(lmp, work, p, int(round(8 * a)), strains, "capsule", timeout=None)
     wall = time.time() - t0
     if keep:
         stamp = datetime.date.today().strftime("%d%b%y")
