@@ -86,3 +86,14 @@ foreach(t ${CELLS_TESTS})
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/cells_${name})
   set_tests_properties(cells.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 900)
 endforeach()
+
+# paper: the experiment tooling (scene planner, packer, D-tensor and g21 analysis; python/bloodlb_*.py)
+file(GLOB PAPER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_*.py)
+foreach(t ${PAPER_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  string(REPLACE "test_" "" name ${name})
+  add_test(NAME paper.${name}
+           COMMAND ${BLOODLB_PYTHON} ${t} --lmp $<TARGET_FILE:lmp> --rbc-mesh $<TARGET_FILE:rbc_mesh>
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/paper_${name})
+  set_tests_properties(paper.${name} PROPERTIES ENVIRONMENT "${PY_ENV}" TIMEOUT 600)
+endforeach()
