@@ -8,9 +8,14 @@ time origins t0; D_ij = (1/2) dC_ij/dL from a straight-line fit over the long-ti
 The uncertainty is the spread of D_ij over independent blocks of the trajectory (std/sqrt(B)).
 
   msd_diffusion.py dump.file --dt 0.001 [--db 3.78] [--window 0.3 1.0] [--blocks 5] [--png msd.png]
+  msd_diffusion.py dump.file --dt 0.22 --gdot 1e-3 --skip 100 --lags 10 40 --blocks 8 --db 3.78e-6
 
 --window gives the fitted lags as fractions of the largest lag (default: 0.3 to 1.0 of a quarter
-of the run). With --db the tensor is also printed as D_ij / D_B."""
+of the run). The paper's long-time tensor (after a transient): --skip drops the start (in strain
+units with --gdot, else in time units), --lags fits lags in [lo, hi] (the same units) and the
+tensor is then the mean over --blocks contiguous blocks of what remains, each fitted over the same
+lags, with the blocks' standard error (tensor() below). With --db the tensor is also printed as
+D_ij / D_B."""
 import argparse
 import os
 import sys
@@ -24,14 +29,16 @@ PAIRS = [("xx", 0, 0), ("yy", 1, 1), ("zz", 2, 2), ("xy", 0, 1), ("xz", 0, 2), (
 
 
 def covariance(X, lags):
-    """C[L, p] averaged over atoms and all origins, means over atoms removed per window."""
+    """C[L, p] averaged over atoms and all origins, means over atoms removed per window (a
+    collective drift is not diffusion); N/(N-1) undoes the bias that removal makes."""
     out = np.zeros((len(lags), 6))
+    n = X.shape[1]
     for li, L in enumerate(lags):
         d = X[L:] - X[:-L]                      # (origins, N, 3)
         d = d - d.mean(axis=1, keepdims=True)
         for p, (_, a, b) in enumerate(PAIRS):
             out[li, p] = (d[..., a] * d[..., b]).mean()
-    return out
+    return out * (n / (n - 1.0) if n > 1 else 1.0)
 
 
 def diffusion(X, dt_frame, lo, hi):
@@ -46,6 +53,31 @@ def diffusion(X, dt_frame, lo, hi):
     return t, C, D
 
 
+def tensor(X, dt_frame, skip=0, lags=None, blocks=8, window=(0.3, 1.0)):
+    """Long-time diffusion tensor after a transient: frames [skip:] cut into `blocks` contiguous
+    blocks, each fitted over the lags lags = (lo, hi) in frames (default: `window` of a quarter
+    of a block), D the blocks' mean and err their standard error, both (6,) in PAIRS order.
+    Fitting every block over the same lags makes the blocks' D independent, equally distributed
+    estimates, so err is the error of their mean. Also returns the multi-origin covariances
+    C (lags, 6) against lag time t over the whole remainder, for the MSD figure."""
+    Y = X[skip:]
+    size = (len(Y) - 1) // blocks
+    if blocks < 2 or size < 4:
+        raise ValueError(f"need at least 2 blocks of 4 frames after the transient (frames {len(Y)}, blocks {blocks})")
+    lo, hi = lags if lags is not None else (max(1, int(window[0] * size / 4)), max(2, int(window[1] * size / 4)))
+    if not (1 <= lo < hi <= size):
+        raise ValueError(f"lags must satisfy 1 <= lo < hi <= block length {size} frames (got {lo}, {hi})")
+    sel = np.arange(int(lo), int(hi) + 1)
+    Db = []
+    for b in range(blocks):
+        C = covariance(Y[b * size:(b + 1) * size + 1], sel)
+        Db.append([np.polyfit(sel * dt_frame, C[:, p], 1)[0] / 2.0 for p in range(6)])
+    Db = np.array(Db)
+    allags = np.unique(np.geomspace(1, max(2, (len(Y) - 1) // 2), 40).astype(int))
+    return dict(D=Db.mean(axis=0), err=Db.std(axis=0, ddof=1) / np.sqrt(blocks), blocks=Db,
+                lags=(int(lo), int(hi)), t=allags * dt_frame, C=covariance(Y, allags))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dump")
@@ -54,11 +86,29 @@ def main():
     ap.add_argument("--window", type=float, nargs=2, default=(0.3, 1.0))
     ap.add_argument("--blocks", type=int, default=5)
     ap.add_argument("--png", default=None)
+    ap.add_argument("--gdot", type=float, default=None, help="shear rate: --skip and --lags in strain")
+    ap.add_argument("--skip", type=float, default=None, help="transient to drop (time, or strain with --gdot)")
+    ap.add_argument("--lags", type=float, nargs=2, default=None, help="fitted lags (time, or strain with --gdot)")
     a = ap.parse_args()
     steps, X = read_dump(a.dump)
     if len(steps) < 8:
         sys.exit("msd_diffusion: need at least 8 frames")
     dt_frame = (steps[1] - steps[0]) * a.dt
+    if a.skip is not None or a.lags is not None:
+        unit = dt_frame * (a.gdot if a.gdot else 1.0)     # one frame in the units of --skip/--lags
+        try:
+            r = tensor(X, dt_frame, skip=int(round((a.skip or 0.0) / unit)), blocks=a.blocks,
+                       lags=None if a.lags is None else tuple(int(round(v / unit)) for v in a.lags))
+        except ValueError as e:
+            sys.exit(f"msd_diffusion: {e}")
+        print(f"frames {len(steps)}, atoms {X.shape[1]}, transient {a.skip or 0} dropped, lags "
+              f"{r['lags'][0]}-{r['lags'][1]} frames, {a.blocks} blocks")
+        for p, (name, _, _) in enumerate(PAIRS):
+            line = f"D_{name} = {r['D'][p]:.6e} +- {r['err'][p]:.1e}"
+            if a.db:
+                line += f"   D_{name}/D_B = {r['D'][p] / a.db:.4f} +- {r['err'][p] / a.db:.4f}"
+            print(line)
+        return r['D'], r['err']
     t, C, D = diffusion(X, dt_frame, *a.window)
     B = a.blocks
     size = len(X) // B
