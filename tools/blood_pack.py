@@ -29,31 +29,36 @@ def picture(path, p, tri, nps=None):
     fig = plt.figure(figsize=(11, 5))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     cmap = plt.get_cmap("tab20")
+    polys, colors = [], []
     for k, x in enumerate(Xc):
         shift = np.floor(x.mean(axis=0) / L) * L        # each cell drawn at its image nearest the box
-        ax.add_collection3d(Poly3DCollection((x - shift)[tri], facecolor=cmap(k % 20), edgecolor="none", alpha=0.9))
+        polys.append((x - shift)[tri])
+        colors += [cmap(k % 20)] * len(tri)
+    ax.add_collection3d(Poly3DCollection(np.concatenate(polys), facecolors=colors, edgecolor="none"))
     ax.set_xlim(0, L[0]); ax.set_ylim(0, L[1]); ax.set_zlim(0, L[2])
-    ax.set_box_aspect(L)
+    ax.set_box_aspect(tuple(L))    # (matplotlib scales an array argument in place)
     ax.set_xlabel("x (um)"); ax.set_ylabel("y (um)"); ax.set_zlabel("z (um)")
     ax.set_title(f"{p['n_cells']} cells, phi = {p['phi']:.3f}")
     # mid-plane section: the cells' outlines cut at z = Lz/2 (every periodic image), and NPs near it
     ax2 = fig.add_subplot(1, 2, 2)
     z0 = 0.5 * L[2]
+    from matplotlib.collections import LineCollection
+    segs, cols = [], []
     for k, x in enumerate(Xc):
         for iz in (-1, 0, 1):
             t = x[tri] + [0, 0, iz * L[2]]
-            lo, hi = t[..., 2].min(axis=1), t[..., 2].max(axis=1)
-            for tr in t[(lo < z0) & (hi > z0)]:
-                pts = []
-                for a, b in ((0, 1), (1, 2), (2, 0)):
-                    if (tr[a, 2] - z0) * (tr[b, 2] - z0) < 0:
-                        s = (z0 - tr[a, 2]) / (tr[b, 2] - tr[a, 2])
-                        pts.append(tr[a] + s * (tr[b] - tr[a]))
+            t = t[(t[..., 2].min(axis=1) < z0) & (t[..., 2].max(axis=1) > z0)]
+            for tr in t:
+                pts = [tr[a] + (z0 - tr[a, 2]) / (tr[b, 2] - tr[a, 2]) * (tr[b] - tr[a])
+                       for a, b in ((0, 1), (1, 2), (2, 0)) if (tr[a, 2] - z0) * (tr[b, 2] - z0) < 0]
                 if len(pts) == 2:
-                    seg = np.array(pts)
+                    seg = np.array(pts)[:, :2]
+                    shift = np.floor(seg.mean(axis=0) / L[:2]) * L[:2]
                     for ix in (-1, 0, 1):
                         for iy in (-1, 0, 1):
-                            ax2.plot(seg[:, 0] + ix * L[0], seg[:, 1] + iy * L[1], color=cmap(k % 20), lw=0.8)
+                            segs.append(seg - shift + [ix * L[0], iy * L[1]])
+                            cols.append(cmap(k % 20))
+    ax2.add_collection(LineCollection(segs, colors=cols, linewidths=0.8))
     if nps is not None and len(nps):
         near = np.abs(nps[:, 2] - z0) < 0.5
         ax2.plot(nps[near, 0], nps[near, 1], ".", ms=1.5, color="k")
