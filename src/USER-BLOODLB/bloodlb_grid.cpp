@@ -1,5 +1,7 @@
 #include "bloodlb_grid.h"
 
+#include "bloodlb_comm.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -27,8 +29,6 @@ DistributedLattice::DistributedLattice(MPI_Comm comm, const Decomposition &dec) 
 }
 
 namespace {
-enum { TAG_FACE = 100, TAG_LE_TO_BOTTOM = 200, TAG_LE_TO_TOP = 201 };
-
 // Runs of global x indices (cyclic range [start, start+count) mod N) that fall in [a, b).
 std::vector<std::pair<int, int>> le_runs(int start, int count, int N, int a, int b)
 {
@@ -55,20 +55,6 @@ std::size_t runs_size(const std::vector<std::pair<int, int>> &runs, int nz)
   return n;
 }
 
-// Halo node i of a particle-field row across the sheared boundary is the image interpolated
-// from owner nodes a and b = a+1 (wrapped) with weight wa on a; side 0: below (image at
-// x + offset), side 1: above (x - offset). velocity_field reads through it and
-// reduce_halo_field spreads back through it, so the two stay exact adjoints.
-struct ImageTap {
-  int a, b;
-  double wa;
-};
-ImageTap image_tap(int i, int side, const LeShift &sh, int Nx)
-{
-  int a = side == 0 ? i + sh.n : i - sh.n - 1;
-  a = ((a % Nx) + Nx) % Nx;
-  return {a, (a + 1) % Nx, side == 0 ? 1.0 - sh.s : sh.s};
-}
 }    // namespace
 
 void DistributedLattice::exchange(double offset, double U, const Forcing *force)
@@ -103,15 +89,15 @@ void DistributedLattice::exchange_dim(int d)
   sendhi_.resize(n);
   recvlo_.resize(n);
   recvhi_.resize(n);
-  MPI_Request r[4];
-  // tag 2d: travelling up (my high layer to the upper rank's low halo); 2d+1: travelling down
-  MPI_Irecv(recvlo_.data(), (int) n, MPI_DOUBLE, lower, TAG_FACE + 2 * d, comm_, &r[0]);
-  MPI_Irecv(recvhi_.data(), (int) n, MPI_DOUBLE, upper, TAG_FACE + 2 * d + 1, comm_, &r[1]);
+  // up: my high layer to the upper rank's low halo; down: the reverse
+  NeighbourExchange ex(comm_);
+  ex.recv(lower, face_tag(TAG_FACE_UP, d), recvlo_.data(), n);
+  ex.recv(upper, face_tag(TAG_FACE_DOWN, d), recvhi_.data(), n);
   lat_.pack_face(d, 0, sendlo_.data());
   lat_.pack_face(d, 1, sendhi_.data());
-  MPI_Isend(sendhi_.data(), (int) n, MPI_DOUBLE, upper, TAG_FACE + 2 * d, comm_, &r[2]);
-  MPI_Isend(sendlo_.data(), (int) n, MPI_DOUBLE, lower, TAG_FACE + 2 * d + 1, comm_, &r[3]);
-  MPI_Waitall(4, r, MPI_STATUSES_IGNORE);
+  ex.send(upper, face_tag(TAG_FACE_UP, d), sendhi_.data(), n);
+  ex.send(lower, face_tag(TAG_FACE_DOWN, d), sendlo_.data(), n);
+  ex.wait();
   lat_.unpack_face(d, 0, recvlo_.data());
   lat_.unpack_face(d, 1, recvhi_.data());
 }
@@ -125,7 +111,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
   const LeShift sh = le_shift(offset, Nx);
   const int mylo = dec_.lo(0), myhi = mylo + dec_.count(0);
 
-  reqs_.clear();
+  NeighbourExchange ex(comm_);
   const std::size_t nface = lat_.face_size(1);
   sendlo_.resize(nface);
   sendhi_.resize(nface);
@@ -135,19 +121,15 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
   // ordinary faces between ranks inside the domain
   if (!bottom) {
     const int lower = dec_.rank_of(dec_.loc[0], iy - 1, iz);
-    reqs_.emplace_back();
-    MPI_Irecv(recvlo_.data(), (int) nface, MPI_DOUBLE, lower, TAG_FACE + 2, comm_, &reqs_.back());
+    ex.recv(lower, face_tag(TAG_FACE_UP, 1), recvlo_.data(), nface);
     lat_.pack_face(1, 0, sendlo_.data());
-    reqs_.emplace_back();
-    MPI_Isend(sendlo_.data(), (int) nface, MPI_DOUBLE, lower, TAG_FACE + 3, comm_, &reqs_.back());
+    ex.send(lower, face_tag(TAG_FACE_DOWN, 1), sendlo_.data(), nface);
   }
   if (!top) {
     const int upper = dec_.rank_of(dec_.loc[0], iy + 1, iz);
-    reqs_.emplace_back();
-    MPI_Irecv(recvhi_.data(), (int) nface, MPI_DOUBLE, upper, TAG_FACE + 3, comm_, &reqs_.back());
+    ex.recv(upper, face_tag(TAG_FACE_DOWN, 1), recvhi_.data(), nface);
     lat_.pack_face(1, 1, sendhi_.data());
-    reqs_.emplace_back();
-    MPI_Isend(sendhi_.data(), (int) nface, MPI_DOUBLE, upper, TAG_FACE + 2, comm_, &reqs_.back());
+    ex.send(upper, face_tag(TAG_FACE_UP, 1), sendhi_.data(), nface);
   }
 
   // Lees-Edwards images across the global y boundary. Every rank knows every x range and the
@@ -165,11 +147,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
       auto runs = le_runs(start, dec_.count(0) + 1, Nx, xlo(t), xhi(t));
       const std::size_t n = runs_size(runs, nz);
       lerecv_bottom_[t].resize(n);
-      if (n) {
-        reqs_.emplace_back();
-        MPI_Irecv(lerecv_bottom_[t].data(), (int) n, MPI_DOUBLE, dec_.rank_of(t, P1 - 1, iz),
-                  TAG_LE_TO_BOTTOM, comm_, &reqs_.back());
-      }
+      ex.recv(dec_.rank_of(t, P1 - 1, iz), TAG_LE_TO_BOTTOM, lerecv_bottom_[t].data(), n);
     }
   }
   if (top) {
@@ -178,11 +156,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
       auto runs = le_runs(start, dec_.count(0) + 1, Nx, xlo(b), xhi(b));
       const std::size_t n = runs_size(runs, nz);
       lerecv_top_[b].resize(n);
-      if (n) {
-        reqs_.emplace_back();
-        MPI_Irecv(lerecv_top_[b].data(), (int) n, MPI_DOUBLE, dec_.rank_of(b, 0, iz), TAG_LE_TO_TOP,
-                  comm_, &reqs_.back());
-      }
+      ex.recv(dec_.rank_of(b, 0, iz), TAG_LE_TO_TOP, lerecv_top_[b].data(), n);
     }
   }
   if (top) {    // my top layer, seen from below, moves with -U
@@ -196,11 +170,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
         le_pack(lat_, 1, -U, r.first - mylo, r.second - mylo, buf.data() + m, force);
         m += (std::size_t) (r.second - r.first) * nz * 5;
       }
-      if (m) {
-        reqs_.emplace_back();
-        MPI_Isend(buf.data(), (int) m, MPI_DOUBLE, dec_.rank_of(b, 0, iz), TAG_LE_TO_BOTTOM, comm_,
-                  &reqs_.back());
-      }
+      ex.send(dec_.rank_of(b, 0, iz), TAG_LE_TO_BOTTOM, buf.data(), m);
     }
   }
   if (bottom) {    // my bottom layer, seen from above, moves with +U
@@ -214,14 +184,10 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
         le_pack(lat_, 0, +U, r.first - mylo, r.second - mylo, buf.data() + m, force);
         m += (std::size_t) (r.second - r.first) * nz * 5;
       }
-      if (m) {
-        reqs_.emplace_back();
-        MPI_Isend(buf.data(), (int) m, MPI_DOUBLE, dec_.rank_of(t, P1 - 1, iz), TAG_LE_TO_TOP, comm_,
-                  &reqs_.back());
-      }
+      ex.send(dec_.rank_of(t, P1 - 1, iz), TAG_LE_TO_TOP, buf.data(), m);
     }
   }
-  MPI_Waitall((int) reqs_.size(), reqs_.data(), MPI_STATUSES_IGNORE);
+  ex.wait();
 
   if (!bottom) lat_.unpack_face(1, 0, recvlo_.data());
   if (!top) lat_.unpack_face(1, 1, recvhi_.data());
@@ -242,216 +208,6 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
   };
   if (bottom) assemble(0, lerecv_bottom_);
   if (top) assemble(1, lerecv_top_);
-}
-
-namespace {
-std::size_t velocity_field_size(const Lattice &lat, int Nx, int H)
-{
-  return (std::size_t) 3 * (lat.nz() + 2 * H) * (lat.ny() + 2 * H) * Nx;
-}
-}    // namespace
-
-bloodlb::VelocityOut DistributedLattice::velocity_output(AlignedVector &u, int H, double uscale) const
-{
-  if (dec_.P[0] != 1) throw std::logic_error("velocity_output needs one rank along x");
-  const int Nx = dec_.N[0], NY = lat_.ny() + 2 * H;
-  // every entry is written by the sweep or the halo fill: no need to clear it
-  const std::size_t n = velocity_field_size(lat_, Nx, H);
-  if (u.size() != n) u.resize(n);
-  VelocityOut vo;
-  const std::size_t comp = n / 3, origin = ((std::size_t) H * NY + H) * Nx;
-  for (int c = 0; c < 3; ++c) vo.u[c] = u.data() + c * comp + origin;
-  vo.sy = Nx;
-  vo.sz = (std::size_t) NY * Nx;
-  vo.scale = uscale;
-  return vo;
-}
-
-void DistributedLattice::velocity_field(AlignedVector &u, int H, double offset, double U_lattice,
-                                        const double g[3], double uscale, const double *const field[3]) const
-{
-  if (dec_.P[0] != 1) throw std::logic_error("velocity_field needs one rank along x");
-  const VelocityOut vo = velocity_output(u, H, uscale);
-  const int Nx = dec_.N[0], ny = lat_.ny(), nz = lat_.nz();
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < Nx; ++i) {
-        const std::size_t id = lat_.idx(i, j, k);
-        double F[3], v[3];
-        for (int c = 0; c < 3; ++c) F[c] = field ? g[c] + field[c][id] : g[c];
-        lat_.velocity_from_moments(id, F, uscale, v);
-        const std::size_t at = (std::size_t) i + j * vo.sy + k * vo.sz;
-        for (int c = 0; c < 3; ++c) vo.u[c][at] = v[c];
-      }
-  velocity_halo(u, H, offset, U_lattice, uscale);
-}
-
-void DistributedLattice::velocity_halo(AlignedVector &u, int H, double offset, double U_lattice,
-                                       double uscale) const
-{
-  if (dec_.P[0] != 1) throw std::logic_error("velocity_halo needs one rank along x");
-  const int Nx = dec_.N[0], ny = lat_.ny(), nz = lat_.nz();
-  const int NY = ny + 2 * H, NZ = nz + 2 * H;
-  if (ny < H || nz < H) throw std::logic_error("velocity_field needs at least H layers per rank");
-  if (u.size() != velocity_field_size(lat_, Nx, H)) throw std::logic_error("velocity_halo: wrong size");
-  auto at = [&](int c, int k, int j, int i) -> double & {
-    return u[(((std::size_t) c * NZ + k + H) * NY + j + H) * Nx + i];
-  };
-
-  // y: H layers each side, interior z; across the global boundary the image is shifted by the
-  // offset (linear interpolation, as for the populations) and slides by -+U in x
-  const int P1 = dec_.P[1], iy = dec_.loc[1], iz = dec_.loc[2];
-  const std::size_t nlayer = (std::size_t) 3 * H * nz * Nx;
-  const std::size_t nz_layer = (std::size_t) 3 * H * NY * Nx;
-  for (auto &b : vbuf_)
-    if (b.size() < std::max(nlayer, nz_layer)) b.resize(std::max(nlayer, nz_layer));
-  double *slo = vbuf_[0].data(), *shi = vbuf_[1].data(), *rlo = vbuf_[2].data(), *rhi = vbuf_[3].data();
-  auto pack = [&](int j0, double *b) {
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < nz; ++k)
-        for (int j = j0; j < j0 + H; ++j)
-          for (int i = 0; i < Nx; ++i) b[m++] = at(c, k, j, i);
-  };
-  pack(0, slo);
-  pack(ny - H, shi);
-  const int lower = dec_.rank_of(0, (iy + P1 - 1) % P1, iz), upper = dec_.rank_of(0, (iy + 1) % P1, iz);
-  MPI_Request r[4];
-  MPI_Irecv(rlo, (int) nlayer, MPI_DOUBLE, lower, 300, comm_, &r[0]);
-  MPI_Irecv(rhi, (int) nlayer, MPI_DOUBLE, upper, 301, comm_, &r[1]);
-  MPI_Isend(shi, (int) nlayer, MPI_DOUBLE, upper, 300, comm_, &r[2]);
-  MPI_Isend(slo, (int) nlayer, MPI_DOUBLE, lower, 301, comm_, &r[3]);
-  MPI_Waitall(4, r, MPI_STATUSES_IGNORE);
-  const LeShift sh = le_shift(offset, Nx);
-  auto unpack = [&](const double *b, int j0, bool across, int side) {
-    // side 0: below (image at x + offset, moving -U); side 1: above (x - offset, +U)
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < nz; ++k)
-        for (int j = j0; j < j0 + H; ++j, m += Nx) {
-          const double *src = b + m;
-          for (int i = 0; i < Nx; ++i) {
-            if (!across) {
-              at(c, k, j, i) = src[i];
-              continue;
-            }
-            const ImageTap tp = image_tap(i, side, sh, Nx);
-            double v = tp.wa * src[tp.a] + (1.0 - tp.wa) * src[tp.b];
-            if (c == 0) v += side == 0 ? -U_lattice * uscale : U_lattice * uscale;
-            at(c, k, j, i) = v;
-          }
-        }
-  };
-  unpack(rlo, -H, iy == 0, 0);
-  unpack(rhi, ny, iy == P1 - 1, 1);
-
-  // z: H layers each side, all y including the halos just filled
-  const int P2 = dec_.P[2];
-  auto packz = [&](int k0, double *b) {
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = k0; k < k0 + H; ++k)
-        for (int j = -H; j < ny + H; ++j)
-          for (int i = 0; i < Nx; ++i) b[m++] = at(c, k, j, i);
-  };
-  auto unpackz = [&](const double *b, int k0) {
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = k0; k < k0 + H; ++k)
-        for (int j = -H; j < ny + H; ++j)
-          for (int i = 0; i < Nx; ++i) at(c, k, j, i) = b[m++];
-  };
-  packz(0, slo);
-  packz(nz - H, shi);
-  const int zl = dec_.rank_of(0, iy, (iz + P2 - 1) % P2), zu = dec_.rank_of(0, iy, (iz + 1) % P2);
-  MPI_Irecv(rlo, (int) nz_layer, MPI_DOUBLE, zl, 302, comm_, &r[0]);
-  MPI_Irecv(rhi, (int) nz_layer, MPI_DOUBLE, zu, 303, comm_, &r[1]);
-  MPI_Isend(shi, (int) nz_layer, MPI_DOUBLE, zu, 302, comm_, &r[2]);
-  MPI_Isend(slo, (int) nz_layer, MPI_DOUBLE, zl, 303, comm_, &r[3]);
-  MPI_Waitall(4, r, MPI_STATUSES_IGNORE);
-  unpackz(rlo, -H);
-  unpackz(rhi, nz);
-}
-
-void DistributedLattice::reduce_halo_field(std::vector<double> &F, int H, double offset) const
-{
-  if (dec_.P[0] != 1) throw std::logic_error("reduce_halo_field needs one rank along x");
-  const int Nx = dec_.N[0], ny = lat_.ny(), nz = lat_.nz();
-  const int NY = ny + 2 * H, NZ = nz + 2 * H;
-  if (F.size() != (std::size_t) 3 * NZ * NY * Nx) throw std::logic_error("reduce_halo_field: wrong size");
-  auto at = [&](int c, int k, int j, int i) -> double & {
-    return F[(((std::size_t) c * NZ + k + H) * NY + j + H) * Nx + i];
-  };
-  MPI_Request r[4];
-  // z first (velocity_field filled it last): halo layers over all y go back to their owners
-  const int P2 = dec_.P[2], P1 = dec_.P[1], iy = dec_.loc[1], iz = dec_.loc[2];
-  const std::size_t nz_layer = (std::size_t) 3 * H * NY * Nx;
-  std::vector<double> zlo(nz_layer), zhi(nz_layer), zrlo(nz_layer), zrhi(nz_layer);
-  auto packz = [&](int k0, std::vector<double> &b) {
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = k0; k < k0 + H; ++k)
-        for (int j = -H; j < ny + H; ++j)
-          for (int i = 0; i < Nx; ++i) b[m++] = at(c, k, j, i);
-  };
-  auto addz = [&](const std::vector<double> &b, int k0) {
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = k0; k < k0 + H; ++k)
-        for (int j = -H; j < ny + H; ++j)
-          for (int i = 0; i < Nx; ++i) at(c, k, j, i) += b[m++];
-  };
-  packz(-H, zlo);
-  packz(nz, zhi);
-  const int zl = dec_.rank_of(0, iy, (iz + P2 - 1) % P2), zu = dec_.rank_of(0, iy, (iz + 1) % P2);
-  MPI_Irecv(zrlo.data(), (int) nz_layer, MPI_DOUBLE, zl, 304, comm_, &r[0]);
-  MPI_Irecv(zrhi.data(), (int) nz_layer, MPI_DOUBLE, zu, 305, comm_, &r[1]);
-  MPI_Isend(zhi.data(), (int) nz_layer, MPI_DOUBLE, zu, 304, comm_, &r[2]);
-  MPI_Isend(zlo.data(), (int) nz_layer, MPI_DOUBLE, zl, 305, comm_, &r[3]);
-  MPI_Waitall(4, r, MPI_STATUSES_IGNORE);
-  addz(zrlo, 0);         // the lower neighbour's upper halo lies on my first layers
-  addz(zrhi, nz - H);
-
-  // y, interior z: a halo across the sheared boundary is an offset image, so each of its nodes
-  // goes back to the two owner nodes it was interpolated from, with the same weights
-  const std::size_t nlayer = (std::size_t) 3 * H * nz * Nx;
-  std::vector<double> slo(nlayer, 0.0), shi(nlayer, 0.0), rlo(nlayer), rhi(nlayer);
-  const LeShift sh = le_shift(offset, Nx);
-  auto pack = [&](int j0, std::vector<double> &b, bool across, int side) {
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < nz; ++k)
-        for (int j = j0; j < j0 + H; ++j, m += Nx) {
-          double *dst = b.data() + m;
-          for (int i = 0; i < Nx; ++i) {
-            const double v = at(c, k, j, i);
-            if (!across) {
-              dst[i] = v;
-              continue;
-            }
-            const ImageTap tp = image_tap(i, side, sh, Nx);
-            dst[tp.a] += tp.wa * v;
-            dst[tp.b] += (1.0 - tp.wa) * v;
-          }
-        }
-  };
-  pack(-H, slo, iy == 0, 0);
-  pack(ny, shi, iy == P1 - 1, 1);
-  const int lower = dec_.rank_of(0, (iy + P1 - 1) % P1, iz), upper = dec_.rank_of(0, (iy + 1) % P1, iz);
-  MPI_Irecv(rlo.data(), (int) nlayer, MPI_DOUBLE, lower, 306, comm_, &r[0]);
-  MPI_Irecv(rhi.data(), (int) nlayer, MPI_DOUBLE, upper, 307, comm_, &r[1]);
-  MPI_Isend(shi.data(), (int) nlayer, MPI_DOUBLE, upper, 306, comm_, &r[2]);
-  MPI_Isend(slo.data(), (int) nlayer, MPI_DOUBLE, lower, 307, comm_, &r[3]);
-  MPI_Waitall(4, r, MPI_STATUSES_IGNORE);
-  auto add = [&](const std::vector<double> &b, int j0) {
-    std::size_t m = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < nz; ++k)
-        for (int j = j0; j < j0 + H; ++j)
-          for (int i = 0; i < Nx; ++i) at(c, k, j, i) += b[m++];
-  };
-  add(rlo, 0);
-  add(rhi, ny - H);
 }
 
 void DistributedLattice::gather(const double *local, int ncomp, std::vector<double> &global) const

@@ -39,25 +39,6 @@ class DistributedLattice {
   // of the sweep that made the stored populations, for the node velocity of the boost.
   void exchange(double offset, double U, const Forcing *force);
 
-  // Velocity field for particle coupling, with H halo layers in y and z and the full periodic x
-  // extent (requires one rank along x): u[((c*(nz+2H) + k+H)*(ny+2H) + j+H)*Nx + gx].
-  // Interior from the stored populations, u = (J - F/2)/rho * uscale, with F the uniform force
-  // g (lattice units); y halos across the sheared boundary are the offset, sliding images.
-  // field (optional, lattice layout) is the per-node force of the last sweep, also halved out.
-  void velocity_field(AlignedVector &u, int H, double offset, double U_lattice, const double g[3],
-                      double uscale, const double *const field[3] = nullptr) const;
-  // The cheap way to the same field: velocity_output() sizes u and returns where the next sweep
-  // (Lattice::stream_collide) writes the interior velocities, bitwise those velocity_field would
-  // compute; velocity_halo() then fills only the halo layers.
-  bloodlb::VelocityOut velocity_output(AlignedVector &u, int H, double uscale) const;
-  void velocity_halo(AlignedVector &u, int H, double offset, double U_lattice, double uscale) const;
-
-  // Point forces spread into an array of velocity_field's layout (halos included) are summed
-  // into the interior nodes of their owners: the exact adjoint of velocity_field's halo fill
-  // (same Lees-Edwards image shift, no velocity jump), so the total is conserved to round-off.
-  // Halo entries are left undefined.
-  void reduce_halo_field(std::vector<double> &F, int H, double offset) const;
-
   // Collect an interior per-node array (layout [k][j][i] local, ncomp values per node,
   // component-major) into the global [c][k][j][i] array on rank 0.
   void gather(const double *local, int ncomp, std::vector<double> &global) const;
@@ -71,8 +52,6 @@ class DistributedLattice {
   int me_;
   std::vector<double> sendlo_, sendhi_, recvlo_, recvhi_, row_;
   std::vector<std::vector<double>> lerecv_bottom_, lerecv_top_, lesend_bottom_, lesend_top_;
-  std::vector<MPI_Request> reqs_;
-  mutable std::vector<double> vbuf_[4];    // velocity halo messages, kept between steps
 
   void exchange_dim(int d);
   void exchange_y_lees_edwards(double offset, double U, const Forcing *force);

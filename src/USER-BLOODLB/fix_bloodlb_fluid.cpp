@@ -411,7 +411,7 @@ void FixBloodlbFluid::lb_step()
   if (force_field_) {
     // the per-node force stays in forcing_ until the next step's sweep replaces it: the
     // velocity field and the momentum output of this state halve it out
-    std::fill(ffield_.begin(), ffield_.end(), 0.0);
+    ffield_->clear();
   }
   step_seconds_ += MPI_Wtime() - t0;
   ++step_count_;
@@ -423,21 +423,29 @@ void FixBloodlbFluid::lb_step()
 
 void FixBloodlbFluid::request_velocity_field(int halo, const char *who)
 {
-  if (comm->procgrid[0] != 1)
-    error->all(FLERR, "{} needs the fluid of fix {} on one processor along x (processors 1 * *); the "
-                      "grid is {}x{}x{}", who, id, comm->procgrid[0], comm->procgrid[1], comm->procgrid[2]);
   // from the global cuts, which every rank holds: the same verdict on all ranks
   const auto &dec = grid_->decomposition();
+  if (N_[0] < halo)
+    error->all(FLERR, "{} needs at least {} fluid nodes along x; fix {} has {}", who, halo, id, N_[0]);
   for (int d = 1; d < 3; ++d)
     for (int c = 0; c < dec.P[d]; ++c) {
       const int n = dec.cut[d][c + 1] - dec.cut[d][c];
       if (n < halo)
-        error->all(FLERR, "{} needs at least {} fluid layers per rank along y and z; with the processor grid "
-                          "{}x{}x{} the ranks at grid coordinate {} along {} of fix {} have {} ({} nodes over "
+        error->all(FLERR, "{} needs at least {} fluid layers per rank along y and z; with the processor "
+                          "grid {}x{}x{} the ranks at grid coordinate {} along {} of fix {} have {} ({} nodes over "
                           "{} ranks): use fewer ranks along {} or a finer dx", who, halo, dec.P[0], dec.P[1],
                    dec.P[2], c, AXIS[d], id, n, N_[d], dec.P[d], AXIS[d]);
     }
   field_halo_ = std::max(field_halo_, halo);
+}
+
+void FixBloodlbFluid::node_coords(const double *x, double s[3]) const
+{
+  // x global, wrapped: in a tilted box an atom's x may lie beyond the box (the field holds the
+  // whole x extent); y and z local to this rank's block
+  const auto &dec = grid_->decomposition();
+  for (int d = 0; d < 3; ++d) s[d] = (x[d] - domain->boxlo[d]) / h_[d] - 0.5 - (d ? dec.lo(d) : 0);
+  s[0] -= N_[0] * std::floor((s[0] + 0.5) / N_[0]);
 }
 
 // The sweep writes the interior of the velocity field while each node is in registers, so
@@ -446,20 +454,34 @@ void FixBloodlbFluid::request_velocity_field(int halo, const char *who)
 const bloodlb::VelocityOut *FixBloodlbFluid::velocity_output()
 {
   if (!field_halo_) return nullptr;
-  vout_ = grid_->velocity_output(ufield_, field_halo_, dx_ / update->dt);
+  vout_ = ufield_->interior_output(dx_ / update->dt);
   return &vout_;
 }
 
 void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
 {
   const double U = lu_.velocity_to_lattice(shear_velocity()), uscale = dx_ / update->dt;
-  if (from_sweep)
-    grid_->velocity_halo(ufield_, field_halo_, tilt / dx_, U, uscale);
-  else
-    grid_->velocity_field(ufield_, field_halo_, tilt / dx_, U, forcing_.g, uscale,
-                          forcing_.field[0] ? forcing_.field : nullptr);
+  const auto &dec = grid_->decomposition();
+  if (!ufield_ || ufield_->halo() != field_halo_) {
+    ufield_ = std::make_unique<bloodlb::HaloField>(world, dec, field_halo_);
+    from_sweep = false;
+  }
+  if (!from_sweep) {
+    const LB &lat = grid_->lattice();
+    double *u = ufield_->data();
+    for (int k = 0; k < lat.nz(); ++k)
+      for (int j = 0; j < lat.ny(); ++j)
+        for (int i = 0; i < lat.nx(); ++i) {
+          const std::size_t id = lat.idx(i, j, k);
+          double F[3];
+          for (int c = 0; c < 3; ++c) F[c] = node_force(c, id);
+          lat.velocity_from_moments(id, F, uscale, u + ufield_->at(dec.lo(0) + i, j, k));
+        }
+  }
+  ufield_->fill(tilt / dx_, U * uscale);
   field_tilt_ = tilt;
-  if (force_field_ && ffield_.size() != ufield_.size()) ffield_.assign(ufield_.size(), 0.0);
+  if (force_field_ && (!ffield_ || ffield_->halo() != field_halo_))
+    ffield_ = std::make_unique<bloodlb::HaloField>(world, dec, field_halo_);
   if (force_field_ && !nodeforce_) {
     const std::size_t n = grid_->lattice().nodes_with_halo();
     nodeforce_ = bloodlb::aligned_alloc_doubles(3 * n);
@@ -467,61 +489,11 @@ void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
   }
 }
 
-bool FixBloodlbFluid::weights(const double *x, int idx[8], double w[8]) const
-{
-  const auto &dec = grid_->decomposition();
-  const int H = field_halo_, Nx = N_[0];
-  const int ny = dec.count(1), nz = dec.count(2), NY = ny + 2 * H;
-  // node coordinates; x wraps (periodic, whole x extent on this rank), y and z are local
-  const double s[3] = {(x[0] - domain->boxlo[0]) / h_[0] - 0.5, (x[1] - domain->boxlo[1]) / h_[1] - 0.5 - dec.lo(1),
-                       (x[2] - domain->boxlo[2]) / h_[2] - 0.5 - dec.lo(2)};
-  // the stencil must lie within the halo (written so that NaN fails too)
-  if (!(s[1] >= -H && s[1] < ny + H - 1 && s[2] >= -H && s[2] < nz + H - 1)) return false;
-  const bloodlb::coupling::Stencil st = bloodlb::coupling::trilinear(s);
-  const int i0 = ((st.lo[0] % Nx) + Nx) % Nx, i1 = (i0 + 1) % Nx;
-  int m = 0;
-  for (int dk = 0; dk < 2; ++dk)
-    for (int dj = 0; dj < 2; ++dj)
-      for (int di = 0; di < 2; ++di, ++m) {
-        idx[m] = ((st.lo[2] + dk + H) * NY + st.lo[1] + dj + H) * Nx + (di ? i1 : i0);
-        w[m] = st.weight(di, dj, dk);
-      }
-  return true;
-}
-
-bool FixBloodlbFluid::velocity_at(const double *x, double *u) const
-{
-  int idx[8];
-  double w[8];
-  if (!weights(x, idx, w)) return false;
-  const std::size_t comp = ufield_.size() / 3;
-  for (int c = 0; c < 3; ++c) {
-    const double *uc = ufield_.data() + c * comp;
-    double s = 0.0;
-    for (int m = 0; m < 8; ++m) s += w[m] * uc[idx[m]];
-    u[c] = s;
-  }
-  return true;
-}
-
 void FixBloodlbFluid::request_force_field(const char *who)
 {
   if (!field_halo_)
     error->all(FLERR, "{} must request the velocity field of fix {} before its force field", who, id);
   force_field_ = true;
-}
-
-bool FixBloodlbFluid::spread_force(const double *x, const double *f)
-{
-  int idx[8];
-  double w[8];
-  if (!weights(x, idx, w)) return false;
-  const std::size_t comp = ffield_.size() / 3;
-  for (int c = 0; c < 3; ++c) {
-    double *fc = ffield_.data() + c * comp;
-    for (int m = 0; m < 8; ++m) fc[idx[m]] += w[m] * f[c];
-  }
-  return true;
 }
 
 double FixBloodlbFluid::node_force(int d, std::size_t id) const
@@ -532,24 +504,22 @@ double FixBloodlbFluid::node_force(int d, std::size_t id) const
 // Sum the spread forces over ranks and images and hand them to the collision as a force density.
 void FixBloodlbFluid::apply_force_field()
 {
-  grid_->reduce_halo_field(ffield_, field_halo_, field_tilt_ / dx_);
+  ffield_->reduce(field_tilt_ / dx_);
   auto &lat = grid_->lattice();
-  const auto &dec = grid_->decomposition();
-  const int H = field_halo_, Nx = N_[0], ny = dec.count(1), nz = dec.count(2);
-  const int NY = ny + 2 * H;
-  const std::size_t comp = ffield_.size() / 3;
   const double conv = lu_.force_density_to_lattice(1.0 / (dx_ * dx_ * dx_));
+  const double *src = ffield_->data();
+  double *dst[3];
   for (int c = 0; c < 3; ++c) {
-    double *dst = nodeforce_.get() + c * lat.nodes_with_halo();
-    const double *src = ffield_.data() + c * comp;
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j) {
-        const double *row = src + ((std::size_t) (k + H) * NY + j + H) * Nx;
-        double *out = dst + lat.idx(0, j, k);
-        for (int i = 0; i < Nx; ++i) out[i] = row[i] * conv;
-      }
-    forcing_.field[c] = dst;
+    dst[c] = nodeforce_.get() + c * lat.nodes_with_halo();
+    forcing_.field[c] = dst[c];
   }
+  for (int k = 0; k < lat.nz(); ++k)
+    for (int j = 0; j < lat.ny(); ++j) {
+      const double *row = src + ffield_->at(grid_->decomposition().lo(0), j, k);
+      const std::size_t out = lat.idx(0, j, k);
+      for (int i = 0; i < lat.nx(); ++i)
+        for (int c = 0; c < 3; ++c) dst[c][out + i] = row[3 * i + c] * conv;
+    }
 }
 
 void FixBloodlbFluid::reset_dt()

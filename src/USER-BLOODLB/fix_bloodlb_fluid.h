@@ -15,6 +15,7 @@ FixStyle(bloodlb/fluid,FixBloodlbFluid);
 #include "fix.h"
 
 #include "bloodlb_grid.h"
+#include "bloodlb_halo_field.h"
 #include "units.h"
 
 #include <memory>
@@ -45,18 +46,21 @@ class FixBloodlbFluid : public Fix {
   double viscosity() const { return mu_; }
   double relaxation_time() const { return tau_; }
   // A coupled fix asks (in its init) for the fluid velocity at points: the fix then keeps a
-  // velocity field with `halo` layers beyond its sub-domain, refreshed after every step.
-  // Needs one rank along x (processors 1 * *); fails with an error otherwise.
+  // velocity field with `halo` layers beyond its sub-domain (the most any coupled fix asked
+  // for), refreshed after every step, on any processor grid (error if a rank has fewer nodes
+  // than halo layers along some direction).
   void request_velocity_field(int halo, const char *who);
-  // Fluid velocity (velocity units) at a point of this rank's sub-domain, trilinear in the
-  // nodes, valid for the current state; false if x lies beyond the field's halo.
-  bool velocity_at(const double *x, double *u) const;
   // Two-way coupling: a coupled fix asks (in its init, after request_velocity_field) to push
-  // the fluid, then adds point forces (force units) at points of its sub-domain during the step
-  // (before end_of_step). They are spread with the trilinear weights of velocity_at, summed
-  // over ranks and images, and act on the fluid in this step's collision.
+  // the fluid, then spreads point forces (force units) into force_field() during the step
+  // (before end_of_step). They are summed over ranks and images and act on the fluid in this
+  // step's collision.
   void request_force_field(const char *who);
-  bool spread_force(const double *x, const double *f);
+  // The fields, valid from setup on: the velocity (velocity units) of the current state, and
+  // the force field of this step. Points map onto them with node_coords.
+  const bloodlb::HaloField &velocity_field() const { return *ufield_; }
+  bloodlb::HaloField &force_field() { return *ffield_; }
+  // local node coordinates of a position: node (i,j,k) of this rank's block at s = (i,j,k)
+  void node_coords(const double *x, double s[3]) const;
   // A fix that moves atoms of its group with the fluid calls this in its init: fix deform must
   // then remap velocities, not positions, for any of them (error otherwise).
   void require_velocity_remap(int groupbit, const char *who) const;
@@ -107,16 +111,15 @@ class FixBloodlbFluid : public Fix {
   void compute_stats();
   void write_vtk();
   int field_halo_;
-  bloodlb::AlignedVector ufield_;    // 64-byte rows: the sweep can stream into it
+  std::unique_ptr<bloodlb::HaloField> ufield_;    // velocity of the current state
   // from_sweep: the last sweep wrote the interior (velocity_output()), only the halos remain
   void update_velocity_field(double tilt, bool from_sweep = false);
   const bloodlb::VelocityOut *velocity_output();    // for the sweep; nullptr without a field
   bloodlb::VelocityOut vout_;
   double field_tilt_ = 0.0;          // tilt the velocity field (and so the spreading) refers to
   bool force_field_ = false;
-  std::vector<double> ffield_;       // spread point forces, velocity-field layout (force units)
+  std::unique_ptr<bloodlb::HaloField> ffield_;    // spread point forces (force units)
   bloodlb::AlignedArray nodeforce_;  // the same, reduced, as lattice-layout force density
-  bool weights(const double *x, int idx[8], double w[8]) const;
   void apply_force_field();
   double node_force(int d, std::size_t id) const;    // uniform + per-node, lattice units
   void report_bad_node();    // ends the run with an error

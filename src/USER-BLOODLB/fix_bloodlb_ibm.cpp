@@ -47,8 +47,10 @@ FixBloodlbIBM::FixBloodlbIBM(LAMMPS *lmp, int narg, char **arg) :
       fluid_id_ = val;
     else if (strcmp(key, "maxmove") == 0)
       maxmove_ = p.real(key, val, between(0.0, 1.0, true, false), "as a fraction of the lattice spacing");
+    else if (strcmp(key, "stencil") == 0)
+      kernel_ = (bloodlb::coupling::Kernel) p.choice(key, val, {"2", "3", "4", "cos"});
     else
-      p.unknown(key, {"fluid", "maxmove"});
+      p.unknown(key, {"fluid", "maxmove", "stencil"});
   }
   if (fluid_id_.empty()) error->all(FLERR, "Fix bloodlb/ibm: missing 'fluid <fix-ID>' of a fix bloodlb/fluid");
 }
@@ -68,8 +70,8 @@ void FixBloodlbIBM::init()
   fluid_ = dynamic_cast<FixBloodlbFluid *>(modify->fix[ifix]);
   fluid_->require_velocity_remap(groupbit, "Fix bloodlb/ibm");
   check_integrators();
-  // two layers of halo: vertices may stray up to half the skin beyond their sub-domain
-  fluid_->request_velocity_field(2, "Fix bloodlb/ibm");
+  // halo for the stencil of vertices up to half the skin beyond their sub-domain
+  fluid_->request_velocity_field(bloodlb::coupling::kernel_halo(kernel_), "Fix bloodlb/ibm");
   fluid_->request_force_field("Fix bloodlb/ibm");
 }
 
@@ -115,17 +117,21 @@ void FixBloodlbIBM::check_vertices()
     double move;
     int rank;
   } far = {-1.0, comm->me}, farall;
+  const bloodlb::HaloField &ufield = fluid_->velocity_field();
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     int kind = NONE;
-    double u[3];
+    double u[3], s[3];
+    bloodlb::coupling::AxisStencil st;
+    fluid_->node_coords(x[i], s);
     if (!finite3(x[i]))
       kind = POSITION;
     else if (!finite3(f[i]))
       kind = FORCE;
-    else if (!fluid_->velocity_at(x[i], u))
+    else if (!ufield.stencil(kernel_, s, st))
       kind = OUTSIDE;
     else {
+      ufield.interpolate(st, u);
       const double move = dt * std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
       if (!std::isfinite(move))
         kind = MOVE;    // a non-finite fluid velocity: the fluid fix reports its node itself
@@ -193,12 +199,17 @@ void FixBloodlbIBM::initial_integrate(int /*vflag*/)
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const int *mask = atom->mask;
   const double dt = update->dt;
+  const bloodlb::HaloField &ufield = fluid_->velocity_field();
+  bloodlb::HaloField &ffield = fluid_->force_field();
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    double u[3];
-    // both inside the field: check_vertices asked the same question of the same point
-    fluid_->velocity_at(x[i], u);
-    fluid_->spread_force(x[i], f[i]);
+    double u[3], s[3];
+    bloodlb::coupling::AxisStencil st;
+    // inside the field: check_vertices asked the same question of the same point
+    fluid_->node_coords(x[i], s);
+    ufield.stencil(kernel_, s, st);
+    ufield.interpolate(st, u);
+    ffield.spread(st, f[i]);
     for (int d = 0; d < 3; ++d) {
       v[i][d] = u[d];    // for output and for fix deform's remap v across the sheared boundary
       x[i][d] += u[d] * dt;

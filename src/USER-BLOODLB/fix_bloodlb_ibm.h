@@ -14,6 +14,8 @@ FixStyle(bloodlb/ibm,FixBloodlbIBM);
 
 #include "fix.h"
 
+#include "coupling.h"
+
 #include <string>
 
 namespace LAMMPS_NS {
@@ -29,6 +31,7 @@ class FixBloodlbIBM : public Fix {
   std::string fluid_id_;
   class FixBloodlbFluid *fluid_;
   double maxmove_;    // largest displacement per step, in lattice spacings
+  bloodlb::coupling::Kernel kernel_ = bloodlb::coupling::Kernel::TRILINEAR;
   void check_integrators() const;
   void check_vertices();    // ends the run with an error on every rank if a vertex is unsound
 };

@@ -102,8 +102,10 @@ FixBloodlbNP::FixBloodlbNP(LAMMPS *lmp, int narg, char **arg) :
         friction_g_ = -1.0;
       else
         friction_g_ = p.real(key, val, positive(), "or 'auto' or 'none'");
+    } else if (strcmp(key, "stencil") == 0) {
+      kernel_ = (bloodlb::coupling::Kernel) p.choice(key, val, {"2", "3", "4", "cos"});
     } else
-      p.unknown(key, {"fluid", "temp", "seed", "radius", "coupling", "friction_g"});
+      p.unknown(key, {"fluid", "temp", "seed", "radius", "coupling", "friction_g", "stencil"});
   }
   if (fluid_id_.empty()) error->all(FLERR, "Fix bloodlb/np: missing 'fluid <fix-ID>' of a fix bloodlb/fluid");
   if (temperature_ < 0.0) error->all(FLERR, "Fix bloodlb/np: missing 'temp <T>'");
@@ -144,9 +146,9 @@ void FixBloodlbNP::init()
                  badall, rall);
     }
   }
-  // two layers of velocity halo: atoms may stray up to half the skin beyond their sub-domain
-  // between re-neighbourings
-  fluid_->request_velocity_field(2, "Fix bloodlb/np");
+  // halo for the stencil of atoms up to half the skin beyond their sub-domain between
+  // re-neighbourings
+  fluid_->request_velocity_field(bloodlb::coupling::kernel_halo(kernel_), "Fix bloodlb/np");
   const double dx = fluid_->units().dx;
   if (two_way_) {
     fluid_->request_force_field("Fix bloodlb/np");
@@ -165,7 +167,7 @@ void FixBloodlbNP::init()
       const double tau = fluid_->relaxation_time();
       if (g_tau_ != tau) {
         const double t0 = MPI_Wtime();
-        g_auto_ = bloodlb::coupling::friction_g(tau, 16);
+        g_auto_ = bloodlb::coupling::friction_g(tau, 16, kernel_);
         g_tau_ = tau;
         if (comm->me == 0)
           utils::logmesg(lmp, "Fix bloodlb/np: lattice self-mobility 1/(g eta dx) with g = {:.6g} measured for tau "
@@ -207,17 +209,21 @@ void FixBloodlbNP::initial_integrate(int /*vflag*/)
   const double mu = fluid_->viscosity();
   const bigint step = update->ntimestep;
   const double dx = fluid_->units().dx;
+  const bloodlb::HaloField &ufield = fluid_->velocity_field();
+  bloodlb::HaloField *ffield = two_way_ ? &fluid_->force_field() : nullptr;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     const double a = radius_ > 0.0 ? radius_ : atom->radius[i];
     const double zeta = 6.0 * M_PI * mu * a;
-    double u[3], g[3];
-    if (!fluid_->velocity_at(x[i], u))
+    double u[3], g[3], s[3];
+    bloodlb::coupling::AxisStencil st;
+    fluid_->node_coords(x[i], s);
+    if (!ufield.stencil(kernel_, s, st))
       error->one(FLERR, "Fix bloodlb/np: atom {} at ({}, {}, {}) is outside the fluid velocity field of "
                         "its rank; re-neighbour more often (neigh_modify every 1 check yes) or use a "
                         "smaller skin", tag[i], x[i][0], x[i][1], x[i][2]);
-    if (two_way_ && !fluid_->spread_force(x[i], f[i]))
-      error->one(FLERR, "Fix bloodlb/np: atom {} is outside the fluid force field of its rank", tag[i]);
+    ufield.interpolate(st, u);
+    if (ffield) ffield->spread(st, f[i]);
     gaussians(seed_, tag[i], step, g);
     const double amp = std::sqrt(2.0 * kT * dt / zeta);
     const double mob = bare_mobility(zeta);

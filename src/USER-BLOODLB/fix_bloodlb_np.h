@@ -14,6 +14,8 @@ FixStyle(bloodlb/np,FixBloodlbNP);
 
 #include "fix.h"
 
+#include "coupling.h"
+
 #include <string>
 
 namespace LAMMPS_NS {
@@ -43,6 +45,7 @@ class FixBloodlbNP : public Fix {
   double g_used_;
   double g_tau_;         // tau g_auto_ was measured for
   double g_auto_ = 0.0;
+  bloodlb::coupling::Kernel kernel_ = bloodlb::coupling::Kernel::TRILINEAR;
   bool step_warned_;
   double bare_mobility(double zeta) const;
 };

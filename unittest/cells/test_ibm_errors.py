@@ -28,18 +28,17 @@ cases = [
     ("maxmove_zero", IBM + "fluid fl maxmove 0\n", "'maxmove' expects a number in (0, 1] (as a fraction of the lattice spacing), got '0'"),
     ("maxmove_big", IBM + "fluid fl maxmove 1.5\n", "'maxmove' expects a number in (0, 1]"),
     ("maxmove_text", IBM + "fluid fl maxmove small\n", "'maxmove' expects a number in (0, 1]"),
-    ("unknown_keyword", IBM + "fluid fl colour red\n", "unknown keyword 'colour' (expected fluid or maxmove)"),
+    ("unknown_keyword", IBM + "fluid fl colour red\n", "unknown keyword 'colour' (expected fluid, maxmove or stencil)"),
     ("fluid_missing", IBM + "fluid nope\nrun 1\n", "fluid fix 'nope' does not exist"),
     ("fluid_wrong_style", IBM + "fluid cell\nrun 1\n", "fix 'cell' is a bloodlb/cell, not a bloodlb/fluid"),
     ("second_integrator", IBM + "fluid fl\nfix nve all nve\nrun 1\n",
      "fix nve (nve) also integrates atoms of group all"),
     ("remap_x", IBM + "fluid fl\nfix shear all deform 1 xy erate 0.02 remap x\nrun 1\n",
      "fix shear (deform) must use 'remap v'"),
-    ("x_split", IBM + "fluid fl\nrun 1\n", "on one processor along x"),
+    ("stencil_value", IBM + "fluid fl stencil peskin\n", "'stencil' expects 2, 3, 4 or cos, got 'peskin'"),
 ]
 for name, body, expect in cases:
-    ck.error(a.lmp, a.workdir, base("2 1 1" if name == "x_split" else "1 1 1") + body, name, expect,
-             np_=2 if name == "x_split" else 1)
+    ck.error(a.lmp, a.workdir, base() + body, name, expect)
 
 # instabilities, on 2 ranks split along y (the cell lies across the split)
 unstable = [

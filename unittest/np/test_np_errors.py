@@ -24,6 +24,7 @@ cases = [
     ("radius_atom_no_sphere", FL + NP + "fluid fl temp 1e-4 seed 5 radius atom\n",
      "'radius atom' needs per-atom radii (atom_style sphere)"),
     ("unknown_keyword", FL + NP + OK + " colour red\n", "unknown keyword 'colour'"),
+    ("stencil_value", FL + NP + OK + " stencil 5\n", "'stencil' expects 2, 3, 4 or cos, got '5'"),
     ("fluid_missing", FL + NP + OK.replace("fluid fl", "fluid nope") + "\nrun 1\n", "fluid fix 'nope' does not exist"),
     ("fluid_wrong_style", FL + "fix nv all nve\n" + NP + OK.replace("fluid fl", "fluid nv") + "\nrun 1\n",
      "fix 'nv' is a nve, not a bloodlb/fluid"),
@@ -32,8 +33,10 @@ cases = [
 for name, body, expect in cases:
     ck.error(a.lmp, a.workdir, BOX + body, name, expect)
 
-# the velocity field needs the whole x extent on each rank
-out = run_lammps(a.lmp, a.workdir, HEADER + "processors 2 1 1\n" + box(4, 6, 4) + FL + NP + OK + "\nrun 1\n",
-                 "x_split", np_=2, expect_fail=True)
-ck.check("needs the fluid of fix fl on one processor along x" in out, "x split: ERROR names the processor grid")
+# any processor grid, but the 4-point stencil's 3 halo layers must come from one neighbour: 2
+# layers per rank along y are too few
+out = run_lammps(a.lmp, a.workdir, HEADER + "processors 1 2 1\n" + box(4, 4, 4) + FL + NP + OK + " stencil 4\nrun 1\n",
+                 "thin_rank", np_=2, expect_fail=True)
+ck.check("ERROR: Fix bloodlb/np needs at least 3 fluid layers per rank along y and z; with the processor grid 1x2x1 "
+         "the ranks at grid coordinate 0 along y of fix fl have 2" in out, "thin rank: ERROR names the grid and the layers")
 ck.finish()

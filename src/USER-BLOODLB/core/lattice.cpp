@@ -239,7 +239,8 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
   bool vnt = false;    // stream the velocity output as well
   if constexpr (VOUT && NT && W > 1) {
     auto line = [](const double *p) { return reinterpret_cast<std::uintptr_t>(p) % 64 == 0; };
-    vnt = line(vo->u[0]) && line(vo->u[1]) && line(vo->u[2]) && vo->sy % 8 == 0 && vo->sz % 8 == 0;
+    vnt = vo->sx == 1 && line(vo->u[0]) && line(vo->u[1]) && line(vo->u[2]) && vo->sy % 8 == 0 &&
+          vo->sz % 8 == 0;
   }
   if (xcap) {
     xcap_[0].resize(face_size(0));
@@ -260,7 +261,9 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
       double *cap_hi = xcap ? xcap_[1].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
       double *ux = nullptr, *uy = nullptr, *uz = nullptr;
       double vscale = 0.0;
+      std::size_t sx = 1;
       if constexpr (VOUT) {
+        sx = vo->sx;
         const std::size_t at = (std::size_t) j * vo->sy + (std::size_t) k * vo->sz;
         ux = vo->u[0] + at;
         uy = vo->u[1] + at;
@@ -287,7 +290,13 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
             post_moments(out, r, jx, jy, jz, seq);
             const vd s = (vd{} + vscale) / r;
             const vd vx = (jx - 0.5 * gx) * s, vy = (jy - 0.5 * gy) * s, vz = (jz - 0.5 * gz) * s;
-            if (vnt) {
+            if (sx != 1) {
+              for (int l = 0; l < W; ++l) {
+                ux[(i + l) * sx] = vx[l];
+                uy[(i + l) * sx] = vy[l];
+                uz[(i + l) * sx] = vz[l];
+              }
+            } else if (vnt) {
               store_nt(ux + i, vx);
               store_nt(uy + i, vy);
               store_nt(uz + i, vz);
@@ -334,9 +343,9 @@ template <int FMODE, bool NT, bool VOUT> StepStats Lattice::sweep(const Forcing 
           double r, jx, jy, jz;
           post_moments(out, r, jx, jy, jz, seq);
           const double s = vscale / r;
-          ux[i] = (jx - 0.5 * gx) * s;
-          uy[i] = (jy - 0.5 * gy) * s;
-          uz[i] = (jz - 0.5 * gz) * s;
+          ux[i * sx] = (jx - 0.5 * gx) * s;
+          uy[i * sx] = (jy - 0.5 * gy) * s;
+          uz[i * sx] = (jz - 0.5 * gz) * s;
         }
         for (int q = 0; q < Q; ++q) dst[q][i] = out[q];
         if (xwrap) {

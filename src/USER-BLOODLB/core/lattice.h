@@ -51,12 +51,13 @@ struct Forcing {
 // written while the node is in registers, so particle coupling needs no second pass over the
 // populations. It is u = (J* - F/2) * (scale/rho*) of the stored post-collision populations
 // (F the force of this sweep), summed in the order of moments(): bitwise what
-// velocity_from_moments() computes afterwards. Node (i,j,k) goes to u[c][i + j*sy + k*sz].
-// With streaming stores on and every row on a 64-byte line (u[c] aligned, sy and sz multiples
-// of 8) the output is streamed too, which saves reading its lines first.
+// velocity_from_moments() computes afterwards. Node (i,j,k) goes to u[c][i*sx + j*sy + k*sz]
+// (sx = 3 with u[c] = base + c: the components of a node stored together).
+// With streaming stores on, sx = 1 and every row on a 64-byte line (u[c] aligned, sy and sz
+// multiples of 8) the output is streamed too, which saves reading its lines first.
 struct VelocityOut {
   double *u[3] = {nullptr, nullptr, nullptr};
-  std::size_t sy = 0, sz = 0;
+  std::size_t sx = 1, sy = 0, sz = 0;
   double scale = 1.0;    // e.g. lattice -> physical velocity units
 };
 

@@ -1,0 +1,73 @@
+// A three-component per-node field on a rank's block of the fluid lattice with H halo layers in
+// y and z and the whole periodic x extent (plus H wrapped columns each side), for coupling points (nanoparticles, membrane vertices) to the fluid: the fluid
+// velocity they are advected with and the point forces they spread back. One type owns the
+// layout (the three components of a node stored together, so one interpolation touches few
+// cache lines), the stencil bounds, interpolation and spreading (core/coupling), and the halo
+// fill and its exact adjoint, the reduce, across ranks and across the Lees-Edwards sheared y
+// boundary, on any processor grid. The whole x extent, not an x halo: LAMMPS assigns atoms to
+// ranks by their fractional (lamda) coordinates in the tilted box, so along a sheared box an
+// atom's x can lie up to half a box length from its rank's x slab of the lattice.
+// MPI, no LAMMPS.
+#pragma once
+
+#include "bloodlb_grid.h"
+#include "coupling.h"
+
+#include <mpi.h>
+#include <vector>
+
+namespace bloodlb {
+
+class HaloField {
+ public:
+  // H halo layers; every rank must have at least H nodes along each direction (checked by the
+  // caller, which can say so in its own words: fits()).
+  HaloField(MPI_Comm comm, const Decomposition &dec, int H);
+  static bool fits(const Decomposition &dec, int H);
+
+  int halo() const { return H_; }
+  int n(int d) const { return n_[d]; }    // nodes of the field's interior: Nx, ny, nz
+  double *data() { return u_.data(); }
+  const double *data() const { return u_.data(); }
+  std::size_t size() const { return u_.size(); }
+  // node (i,j,k), i the global x index -H .. Nx+H-1, j and k local -H .. n+H-1: its first component
+  std::size_t at(int i, int j, int k) const
+  {
+    return 3 * ((std::size_t) (i + H_) + NX_ * ((std::size_t) (j + H_) + NY_ * (std::size_t) (k + H_)));
+  }
+  // where the fluid sweep writes the interior velocities (Lattice::stream_collide)
+  VelocityOut interior_output(double scale);
+
+  // Halo fill from the nodes this rank owns: x (the other x ranks' parts of the rows), then y
+  // (across the sheared boundary the image is offset by `offset` lattice spacings, linear in x,
+  // and its x component jumps by -jump below and +jump above), then z, then the wrapped x
+  // columns; corners and edges come out right.
+  void fill(double offset, double jump);
+  // The exact adjoint of fill with jump = 0: every halo entry is added to the interior entries
+  // it would have been filled from, with the same weights, so the total over all ranks is
+  // conserved to round-off. Only the owned nodes are defined afterwards.
+  void reduce(double offset);
+  void clear();
+
+  // Stencil of a point at node coordinates s (s[0] global, wrapped into [-1/2, Nx-1/2); s[1],
+  // s[2] local); false if it reaches beyond the halo (NaN included).
+  bool stencil(coupling::Kernel k, const double s[3], coupling::AxisStencil &st) const;
+  void interpolate(const coupling::AxisStencil &st, double u[3]) const;
+  void spread(const coupling::AxisStencil &st, const double f[3]);
+
+ private:
+  MPI_Comm comm_;
+  Decomposition dec_;
+  int H_, n_[3];
+  std::size_t NX_, NY_, NZ_;
+  AlignedVector u_;
+  std::vector<double> sbuf_[2], rbuf_[2];
+  std::vector<std::vector<double>> xsend_, xrecv_;
+
+  void x_rows(bool adjoint);
+  void face(int d, double offset, double jump, bool adjoint);
+  void x_wrap(bool adjoint);
+  void box_ranges(int d, int lo[3], int hi[3], int side, bool halo) const;
+};
+
+}    // namespace bloodlb
