@@ -51,7 +51,7 @@ namespace {
 //   (e^{i k.c_q} - 1 + omega) f_q - omega w_q (rho + 3 c_q.(J + F/2)) = 3 w_q c_q.F
 // for each wave vector k != 0 (the k = 0 part is the balancing body force), and
 // u = J + F/2. A unit x force on node 0 has F(k) = e_x / L^3.
-std::vector<double> fourier_response(double tau, int L)
+std::vector<double> fourier_response(double tau, int L, int R = 1)
 {
   static const int cv[19][3] = {{0, 0, 0},  {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},  {0, -1, 0}, {0, 0, 1},  {0, 0, -1},
                                 {1, 1, 0},  {-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 0, 1},  {-1, 0, -1}, {1, 0, -1},
@@ -63,7 +63,8 @@ std::vector<double> fourier_response(double tau, int L)
   }
   using C = std::complex<double>;
   const double omega = 1.0 / tau, N = double(L) * L * L;
-  std::vector<double> G(27, 0.0);    // u_x at node offsets {-1,0,1}^3, same order as the code
+  const int D = 2 * R + 1;
+  std::vector<double> G(D * D * D, 0.0);    // u_x at node offsets {-R..R}^3, same order as the code
   for (int a = 0; a < L; ++a)
     for (int b = 0; b < L; ++b)
       for (int e = 0; e < L; ++e) {
@@ -101,9 +102,9 @@ std::vector<double> fourier_response(double tau, int L)
         C ux = 0.5 / N;
         for (int q = 0; q < 19; ++q) ux += double(cv[q][0]) * f[q];
         int m = 0;
-        for (int dk = -1; dk <= 1; ++dk)
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int di = -1; di <= 1; ++di, ++m)
+        for (int dk = -R; dk <= R; ++dk)
+          for (int dj = -R; dj <= R; ++dj)
+            for (int di = -R; di <= R; ++di, ++m)
               G[m] += (ux * std::exp(C(0.0, k[0] * di + k[1] * dj + k[2] * dk))).real();
       }
   return G;
@@ -123,7 +124,49 @@ double fourier_g(double tau, int L)
   const double eta = (tau - 0.5) / 3.0;
   return 1.0 / (eta * (mean + 2.837297 / (6.0 * M_PI * eta * L)));
 }
+
+// g for any kernel from the Fourier response: the per-axis pair weights averaged over positions
+// in the cell by sampling (the code integrates phi(r) phi(r - d) instead)
+double fourier_g(double tau, int L, Kernel kernel)
+{
+  const int W = kernel_width(kernel), R = W - 1, D = 2 * R + 1;
+  const std::vector<double> G = fourier_response(tau, L, R);
+  std::vector<double> A(D, 0.0);
+  const int n = 20000;
+  for (int t = 0; t < n; ++t) {
+    const double s[3] = {(t + 0.5) / n, 0.0, 0.0};
+    const AxisStencil st = axis_stencil(kernel, s);
+    for (int a = 0; a < W; ++a)
+      for (int b = 0; b < W; ++b) A[a - b + R] += st.w[0][a] * st.w[0][b] / n;
+  }
+  double mean = 0.0;
+  int m = 0;
+  for (int dk = 0; dk < D; ++dk)
+    for (int dj = 0; dj < D; ++dj)
+      for (int di = 0; di < D; ++di, ++m) mean += A[di] * A[dj] * A[dk] * G[m];
+  const double eta = (tau - 0.5) / 3.0;
+  return 1.0 / (eta * (mean + 2.837297 / (6.0 * M_PI * eta * L)));
+}
 }    // namespace
+
+TEST(Coupling, FrictionConstantPerStencilAgreesWithFourierSolve)
+{
+  // the time-stepped steady state against the linear Fourier solve, for every kernel; and the
+  // point of the wider kernels: the self-mobility varies less with the position in the cell
+  const PointMobility tri = point_mobility(1.0, 16);
+  const double spread_tri = (tri.at_node - tri.at_centre) / tri.mean;
+  for (Kernel k : {Kernel::ROMA3, Kernel::PESKIN4, Kernel::COSINE4}) {
+    const double g = friction_g(1.0, 16, k), gf = fourier_g(1.0, 16, k);
+    std::printf("  kernel width %d: g = %.9f (time stepping), %.9f (Fourier)\n", kernel_width(k), g, gf);
+    EXPECT_NEAR(g, gf, 5e-4 * gf) << "kernel width " << kernel_width(k);
+    const PointMobility pm = point_mobility(1.0, 16, 1e-9, 400000, k);
+    const double spread = std::fabs(pm.at_node - pm.at_centre) / pm.mean;
+    std::printf("    node-to-centre spread of the self-mobility %.4f (trilinear %.4f)\n", spread, spread_tri);
+    EXPECT_LT(spread, 0.2 * spread_tri) << "kernel width " << kernel_width(k);
+  }
+  // the trilinear kernel's Fourier g through the sampled pair weights is the analytic one's
+  EXPECT_NEAR(fourier_g(1.0, 16, Kernel::TRILINEAR), fourier_g(1.0, 16), 1e-6 * 13.55);
+}
 
 TEST(Coupling, FrictionConstantPinnedAndIndependent)
 {
