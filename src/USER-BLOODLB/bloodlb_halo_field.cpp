@@ -42,6 +42,7 @@ HaloField::HaloField(MPI_Comm comm, const Decomposition &dec, int H) : comm_(com
   NY_ = n_[1] + 2 * H;
   NZ_ = n_[2] + 2 * H;
   u_.assign(3 * NX_ * NY_ * NZ_, 0.0);
+  for (int d = 0; d < 3; ++d) blo_[d] = bhi_[d] = 0;
 }
 
 VelocityOut HaloField::interior_output(double scale)
@@ -52,60 +53,160 @@ VelocityOut HaloField::interior_output(double scale)
   vo.sy = 3 * NX_;
   vo.sz = 3 * NX_ * NY_;
   vo.scale = scale;
+  all_dirty_ = true;    // written by the sweep: no box describes it
   return vo;
 }
 
-void HaloField::clear() { std::fill(u_.begin(), u_.end(), 0.0); }
+void HaloField::touch(const int lo[3], const int hi[3])
+{
+  if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) return;
+  const bool empty = blo_[0] >= bhi_[0];
+  for (int d = 0; d < 3; ++d) {
+    blo_[d] = empty ? lo[d] : std::min(blo_[d], lo[d]);
+    bhi_[d] = empty ? hi[d] : std::max(bhi_[d], hi[d]);
+  }
+}
+
+bool HaloField::clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const
+{
+  for (int d = 0; d < 3; ++d) {
+    out_lo[d] = std::max(lo[d], blo_[d]);
+    out_hi[d] = std::min(hi[d], bhi_[d]);
+  }
+  return out_lo[0] < out_hi[0] && out_lo[1] < out_hi[1] && out_lo[2] < out_hi[2];
+}
+
+void HaloField::clear()
+{
+  if (all_dirty_) {
+    std::fill(u_.begin(), u_.end(), 0.0);
+    all_dirty_ = false;
+  } else if (blo_[0] < bhi_[0]) {
+    for (int k = blo_[2]; k < bhi_[2]; ++k)
+      for (int j = blo_[1]; j < bhi_[1]; ++j) {
+        double *row = u_.data() + at(blo_[0], j, k);
+        std::fill(row, row + 3 * (bhi_[0] - blo_[0]), 0.0);
+      }
+  }
+  for (int d = 0; d < 3; ++d) blo_[d] = bhi_[d] = 0;
+}
+
+bool HaloField::owned_box(int lo[3], int hi[3]) const
+{
+  const int own_lo[3] = {dec_.lo(0), 0, 0}, own_hi[3] = {dec_.lo(0) + dec_.count(0), n_[1], n_[2]};
+  if (all_dirty_) {
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = own_lo[d];
+      hi[d] = own_hi[d];
+    }
+    return true;
+  }
+  return clip(own_lo, own_hi, lo, hi);
+}
+
+namespace {
+// A reduce message: the box it covers (6 values) and then its rows, 3 values per node. An empty
+// box has no rows.
+std::size_t box_values(const int lo[3], const int hi[3])
+{
+  return 3 * (std::size_t) (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+}
+void put_header(double *b, const int lo[3], const int hi[3])
+{
+  for (int d = 0; d < 3; ++d) {
+    b[d] = lo[d];
+    b[3 + d] = hi[d];
+  }
+}
+bool get_header(const double *b, int lo[3], int hi[3])
+{
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = (int) b[d];
+    hi[d] = (int) b[3 + d];
+  }
+  return lo[0] < hi[0] && lo[1] < hi[1] && lo[2] < hi[2];
+}
+const int EMPTY_LO[3] = {0, 0, 0}, EMPTY_HI[3] = {0, 0, 0};
+}    // namespace
 
 // The rows of the interior y and z nodes over the whole x extent: each x rank of the same y and
-// z coordinates owns a segment. Fill: every rank sends its segment to the others; adjoint: every
-// rank sends what it holds on the others' segments to their owners, which add it.
-void HaloField::x_rows(bool adjoint)
+// z coordinates owns a segment, and sends it to the others.
+void HaloField::x_rows()
 {
   const int P0 = dec_.P[0];
   if (P0 == 1) return;
   const int ny = n_[1], nz = n_[2];
   const int mylo = dec_.lo(0), mycount = dec_.count(0);
-  xsend_.resize(P0);
+  xsend_.resize(1);
   xrecv_.resize(P0);
-  const int tag = adjoint ? TAG_FIELD_X_REDUCE : TAG_FIELD_X_GATHER;
+  xsend_[0].resize(3 * (std::size_t) mycount * ny * nz);
+  double *p = xsend_[0].data();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double *row = u_.data() + at(mylo, j, k);
+      p = std::copy(row, row + 3 * mycount, p);
+    }
   NeighbourExchange ex(comm_);
-  auto pack = [&](std::vector<double> &b, int x0, int count) {
-    b.resize(3 * (std::size_t) count * ny * nz);
-    double *p = b.data();
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j) {
-        const double *row = u_.data() + at(x0, j, k);
-        p = std::copy(row, row + 3 * count, p);
-      }
-  };
-  for (int p = 0; p < P0; ++p) {
-    if (p == dec_.loc[0]) continue;
-    const int peer = dec_.rank_of(p, dec_.loc[1], dec_.loc[2]);
-    const int plo = dec_.cut[0][p], pcount = dec_.cut[0][p + 1] - plo;
-    // fill: I receive p's segment and send mine; adjoint: I send p's segment and receive mine
-    xrecv_[p].resize(3 * (std::size_t) (adjoint ? mycount : pcount) * ny * nz);
-    ex.recv(peer, tag, xrecv_[p].data(), xrecv_[p].size());
-    if (adjoint)
-      pack(xsend_[p], plo, pcount);
-    else
-      pack(xsend_[p], mylo, mycount);
-    ex.send(peer, tag, xsend_[p].data(), xsend_[p].size());
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int peer = dec_.rank_of(q, dec_.loc[1], dec_.loc[2]);
+    xrecv_[q].resize(3 * (std::size_t) (dec_.cut[0][q + 1] - dec_.cut[0][q]) * ny * nz);
+    ex.recv(peer, TAG_FIELD_X_GATHER, xrecv_[q].data(), xrecv_[q].size());
+    ex.send(peer, TAG_FIELD_X_GATHER, xsend_[0].data(), xsend_[0].size());
   }
   ex.wait();
-  for (int p = 0; p < P0; ++p) {
-    if (p == dec_.loc[0]) continue;
-    const int x0 = adjoint ? mylo : dec_.cut[0][p];
-    const int count = adjoint ? mycount : dec_.cut[0][p + 1] - dec_.cut[0][p];
-    const double *b = xrecv_[p].data();
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int x0 = dec_.cut[0][q], count = dec_.cut[0][q + 1] - x0;
+    const double *b = xrecv_[q].data();
     for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j, b += 3 * count) {
-        double *row = u_.data() + at(x0, j, k);
-        if (adjoint)
-          for (int m = 0; m < 3 * count; ++m) row[m] += b[m];
-        else
-          std::copy(b, b + 3 * count, row);
+      for (int j = 0; j < ny; ++j, b += 3 * count) std::copy(b, b + 3 * count, u_.data() + at(x0, j, k));
+  }
+}
+
+// Adjoint of x_rows: what a rank holds on another's segment goes to that owner, which adds it.
+void HaloField::x_rows_reduce()
+{
+  const int P0 = dec_.P[0];
+  if (P0 == 1) return;
+  const int ny = n_[1], nz = n_[2];
+  xsend_.resize(P0);
+  xrecv_.resize(P0);
+  NeighbourExchange ex(comm_);
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int peer = dec_.rank_of(q, dec_.loc[1], dec_.loc[2]);
+    const int seg_lo[3] = {dec_.cut[0][q], 0, 0}, seg_hi[3] = {dec_.cut[0][q + 1], ny, nz};
+    const int mine_lo[3] = {dec_.lo(0), 0, 0}, mine_hi[3] = {dec_.lo(0) + dec_.count(0), ny, nz};
+    xrecv_[q].resize(6 + box_values(mine_lo, mine_hi));
+    ex.recv(peer, TAG_FIELD_X_REDUCE, xrecv_[q].data(), xrecv_[q].size());
+    int lo[3], hi[3];
+    const bool any = clip(seg_lo, seg_hi, lo, hi);
+    std::vector<double> &b = xsend_[q];
+    b.resize(6 + (any ? box_values(lo, hi) : 0));
+    put_header(b.data(), any ? lo : EMPTY_LO, any ? hi : EMPTY_HI);
+    double *p = b.data() + 6;
+    if (any)
+      for (int k = lo[2]; k < hi[2]; ++k)
+        for (int j = lo[1]; j < hi[1]; ++j) {
+          const double *row = u_.data() + at(lo[0], j, k);
+          p = std::copy(row, row + 3 * (hi[0] - lo[0]), p);
+        }
+    ex.send(peer, TAG_FIELD_X_REDUCE, b.data(), b.size());
+  }
+  ex.wait();
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    int lo[3], hi[3];
+    if (!get_header(xrecv_[q].data(), lo, hi)) continue;
+    const double *b = xrecv_[q].data() + 6;
+    const int len = 3 * (hi[0] - lo[0]);
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j, b += len) {
+        double *row = u_.data() + at(lo[0], j, k);
+        for (int m = 0; m < len; ++m) row[m] += b[m];
       }
+    touch(lo, hi);
   }
 }
 
@@ -129,113 +230,193 @@ void HaloField::box_ranges(int d, int lo[3], int hi[3], int side, bool halo) con
   }
 }
 
+namespace {
+struct Faces {
+  int peer[2];
+  bool across[2];    // my low side faces the sheared boundary on the bottom ranks, the high side on the top
+};
+Faces faces(const Decomposition &dec, int d)
+{
+  const int P = dec.P[d], me = dec.loc[d];
+  int c[3] = {dec.loc[0], dec.loc[1], dec.loc[2]};
+  Faces f;
+  c[d] = (me + P - 1) % P;
+  f.peer[0] = dec.rank_of(c[0], c[1], c[2]);
+  c[d] = (me + 1) % P;
+  f.peer[1] = dec.rank_of(c[0], c[1], c[2]);
+  f.across[0] = d == 1 && me == 0;
+  f.across[1] = d == 1 && me == P - 1;
+  return f;
+}
+}    // namespace
+
 // One direction of the neighbour exchange of H layers. Along y, a halo across the global
 // boundary is the other end's layer seen through the Lees-Edwards shift: each of its nodes is
-// interpolated from two owner nodes (image_tap) and its x component jumps; the adjoint spreads
-// each halo value back onto the same two nodes with the same weights.
-void HaloField::face(int d, double offset, double jump, bool adjoint)
+// interpolated from two owner nodes (image_tap) and its x component jumps.
+void HaloField::face(int d, double offset, double jump)
 {
-  const int P = dec_.P[d], me = dec_.loc[d], Nx = n_[0];
-  int c[3] = {dec_.loc[0], dec_.loc[1], dec_.loc[2]};
-  c[d] = (me + P - 1) % P;
-  const int lower = dec_.rank_of(c[0], c[1], c[2]);
-  c[d] = (me + 1) % P;
-  const int upper = dec_.rank_of(c[0], c[1], c[2]);
-  const int peer[2] = {lower, upper};
-  // my low side faces the sheared boundary on the bottom ranks, the high side on the top ones
-  const bool across[2] = {d == 1 && me == 0, d == 1 && me == P - 1};
+  const int Nx = n_[0];
+  const Faces fc = faces(dec_, d);
   const LeShift sh = le_shift(offset, Nx);
-  const int up = face_tag(adjoint ? TAG_FIELD_REDUCE_UP : TAG_FIELD_FILL_UP, d);
-  const int down = face_tag(adjoint ? TAG_FIELD_REDUCE_DOWN : TAG_FIELD_FILL_DOWN, d);
+  const int up = face_tag(TAG_FIELD_FILL_UP, d), down = face_tag(TAG_FIELD_FILL_DOWN, d);
   NeighbourExchange ex(comm_);
   std::size_t count = 0;
   for (int side = 0; side < 2; ++side) {
     int lo[3], hi[3];
-    // fill sends interior layers and receives halos; reduce sends halos and adds to interior
-    box_ranges(d, lo, hi, side, adjoint);
-    count = 3 * (std::size_t) Nx * (hi[1] - lo[1]) * (hi[2] - lo[2]);
-    sbuf_[side].assign(count, 0.0);
+    box_ranges(d, lo, hi, side, false);
+    count = box_values(lo, hi);
+    sbuf_[side].resize(count);
     rbuf_[side].resize(count);
     double *b = sbuf_[side].data();
     for (int k = lo[2]; k < hi[2]; ++k)
-      for (int j = lo[1]; j < hi[1]; ++j, b += 3 * Nx) {
+      for (int j = lo[1]; j < hi[1]; ++j) {
         const double *row = u_.data() + at(0, j, k);
-        if (!(adjoint && across[side])) {
-          std::copy(row, row + 3 * Nx, b);
-          continue;
-        }
-        for (int i = 0; i < Nx; ++i) {
-          const ImageTap tp = image_tap(i, side, sh, Nx);
-          for (int cc = 0; cc < 3; ++cc) {
-            b[3 * tp.a + cc] += tp.wa * row[3 * i + cc];
-            b[3 * tp.b + cc] += (1.0 - tp.wa) * row[3 * i + cc];
-          }
-        }
+        b = std::copy(row, row + 3 * Nx, b);
       }
     // a message received on my low side travelled up from the lower neighbour
-    ex.recv(peer[side], side == 0 ? up : down, rbuf_[side].data(), count);
+    ex.recv(fc.peer[side], side == 0 ? up : down, rbuf_[side].data(), count);
   }
-  for (int side = 0; side < 2; ++side) ex.send(peer[side], side == 0 ? down : up, sbuf_[side].data(), count);
+  for (int side = 0; side < 2; ++side) ex.send(fc.peer[side], side == 0 ? down : up, sbuf_[side].data(), count);
   ex.wait();
   for (int side = 0; side < 2; ++side) {
     int lo[3], hi[3];
-    box_ranges(d, lo, hi, side, !adjoint);
+    box_ranges(d, lo, hi, side, true);
     const double du = side == 0 ? -jump : jump;    // below the image slides with -U, above +U
     const double *b = rbuf_[side].data();
     for (int k = lo[2]; k < hi[2]; ++k)
       for (int j = lo[1]; j < hi[1]; ++j, b += 3 * Nx) {
         double *row = u_.data() + at(0, j, k);
-        if (adjoint)
-          for (int m = 0; m < 3 * Nx; ++m) row[m] += b[m];
-        else if (!across[side])
+        if (!fc.across[side]) {
           std::copy(b, b + 3 * Nx, row);
-        else
-          for (int i = 0; i < Nx; ++i) {
-            const ImageTap tp = image_tap(i, side, sh, Nx);
-            for (int cc = 0; cc < 3; ++cc) {
-              double v = tp.wa * b[3 * tp.a + cc] + (1.0 - tp.wa) * b[3 * tp.b + cc];
-              if (cc == 0) v += du;
-              row[3 * i + cc] = v;
-            }
+          continue;
+        }
+        for (int i = 0; i < Nx; ++i) {
+          const ImageTap tp = image_tap(i, side, sh, Nx);
+          for (int c = 0; c < 3; ++c) {
+            double v = tp.wa * b[3 * tp.a + c] + (1.0 - tp.wa) * b[3 * tp.b + c];
+            if (c == 0) v += du;
+            row[3 * i + c] = v;
           }
+        }
       }
   }
 }
 
+// Adjoint of face: the written part of each halo goes back to the neighbour, which adds it to
+// the layers it was filled from; across the sheared boundary each halo value is spread back onto
+// the two owner nodes it was interpolated from, with the same weights.
+void HaloField::face_reduce(int d, double offset)
+{
+  const int Nx = n_[0];
+  const Faces fc = faces(dec_, d);
+  const LeShift sh = le_shift(offset, Nx);
+  const int up = face_tag(TAG_FIELD_REDUCE_UP, d), down = face_tag(TAG_FIELD_REDUCE_DOWN, d);
+  NeighbourExchange ex(comm_);
+  std::vector<double> row;
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3], blo[3], bhi[3];
+    box_ranges(d, lo, hi, side, true);
+    rbuf_[side].resize(6 + box_values(lo, hi));
+    const bool any = clip(lo, hi, blo, bhi);
+    if (any && fc.across[side]) {    // the shift moves values anywhere along x
+      blo[0] = 0;
+      bhi[0] = Nx;
+    }
+    sbuf_[side].resize(6 + (any ? box_values(blo, bhi) : 0));
+    double *b = sbuf_[side].data();
+    // the header gives the layers along d counted from the halo's first, the receiver's frame
+    if (any) {
+      const int rel_lo[3] = {blo[0], d == 1 ? blo[1] - lo[1] : blo[1], d == 2 ? blo[2] - lo[2] : blo[2]};
+      const int rel_hi[3] = {bhi[0], d == 1 ? bhi[1] - lo[1] : bhi[1], d == 2 ? bhi[2] - lo[2] : bhi[2]};
+      put_header(b, rel_lo, rel_hi);
+    } else
+      put_header(b, EMPTY_LO, EMPTY_HI);
+    b += 6;
+    if (any)
+      for (int k = blo[2]; k < bhi[2]; ++k)
+        for (int j = blo[1]; j < bhi[1]; ++j) {
+          const double *src = u_.data() + at(0, j, k);
+          if (!fc.across[side]) {
+            b = std::copy(src + 3 * blo[0], src + 3 * bhi[0], b);
+            continue;
+          }
+          std::fill(b, b + 3 * Nx, 0.0);
+          for (int i = 0; i < Nx; ++i) {
+            const ImageTap tp = image_tap(i, side, sh, Nx);
+            for (int c = 0; c < 3; ++c) {
+              b[3 * tp.a + c] += tp.wa * src[3 * i + c];
+              b[3 * tp.b + c] += (1.0 - tp.wa) * src[3 * i + c];
+            }
+          }
+          b += 3 * Nx;
+        }
+    ex.recv(fc.peer[side], side == 0 ? up : down, rbuf_[side].data(), rbuf_[side].size());
+  }
+  for (int side = 0; side < 2; ++side)
+    ex.send(fc.peer[side], side == 0 ? down : up, sbuf_[side].data(), sbuf_[side].size());
+  ex.wait();
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3], blo[3], bhi[3];
+    if (!get_header(rbuf_[side].data(), blo, bhi)) continue;
+    box_ranges(d, lo, hi, side, false);
+    blo[d] += lo[d];
+    bhi[d] += lo[d];
+    const double *b = rbuf_[side].data() + 6;
+    const int len = 3 * (bhi[0] - blo[0]);
+    for (int k = blo[2]; k < bhi[2]; ++k)
+      for (int j = blo[1]; j < bhi[1]; ++j, b += len) {
+        double *dst = u_.data() + at(blo[0], j, k);
+        for (int m = 0; m < len; ++m) dst[m] += b[m];
+      }
+    touch(blo, bhi);
+  }
+}
+
 // The H columns beyond each x end are periodic copies, so that a stencil needs no wrap.
-void HaloField::x_wrap(bool adjoint)
+void HaloField::x_wrap()
 {
   const int H = H_, Nx = n_[0];
   for (int k = -H; k < n_[2] + H; ++k)
     for (int j = -H; j < n_[1] + H; ++j) {
       double *row = u_.data() + at(0, j, k);
-      double *below = row - 3 * H, *above = row + 3 * Nx;
-      if (adjoint) {
-        for (int m = 0; m < 3 * H; ++m) {
-          row[3 * (Nx - H) + m] += below[m];
-          row[m] += above[m];
-        }
-      } else {
-        std::copy(row + 3 * (Nx - H), row + 3 * Nx, below);
-        std::copy(row, row + 3 * H, above);
+      std::copy(row + 3 * (Nx - H), row + 3 * Nx, row - 3 * H);
+      std::copy(row, row + 3 * H, row + 3 * Nx);
+    }
+}
+
+void HaloField::x_wrap_reduce()
+{
+  const int H = H_, Nx = n_[0];
+  if (blo_[0] >= bhi_[0] || (blo_[0] >= 0 && bhi_[0] <= Nx)) return;
+  const bool below = blo_[0] < 0, above = bhi_[0] > Nx;
+  for (int k = blo_[2]; k < bhi_[2]; ++k)
+    for (int j = blo_[1]; j < bhi_[1]; ++j) {
+      double *row = u_.data() + at(0, j, k);
+      for (int m = 0; m < 3 * H; ++m) {
+        if (below) row[3 * (Nx - H) + m] += row[m - 3 * H];
+        if (above) row[m] += row[3 * Nx + m];
       }
     }
+  const int top[3] = {Nx - H, blo_[1], blo_[2]}, top_hi[3] = {Nx, bhi_[1], bhi_[2]};
+  const int bot[3] = {0, blo_[1], blo_[2]}, bot_hi[3] = {H, bhi_[1], bhi_[2]};
+  if (below) touch(top, top_hi);
+  if (above) touch(bot, bot_hi);
 }
 
 void HaloField::fill(double offset, double jump)
 {
-  x_rows(false);
-  face(1, offset, jump, false);
-  face(2, 0.0, 0.0, false);
-  x_wrap(false);
+  x_rows();
+  face(1, offset, jump);
+  face(2, 0.0, 0.0);
+  x_wrap();
 }
 
 void HaloField::reduce(double offset)
 {
-  x_wrap(true);
-  face(2, 0.0, 0.0, true);
-  face(1, offset, 0.0, true);
-  x_rows(true);
+  x_wrap_reduce();
+  face_reduce(2, 0.0);
+  face_reduce(1, offset);
+  x_rows_reduce();
 }
 
 bool HaloField::stencil(coupling::Kernel k, const double s[3], coupling::AxisStencil &st) const
@@ -256,6 +437,8 @@ void HaloField::interpolate(const coupling::AxisStencil &st, double u[3]) const
 
 void HaloField::spread(const coupling::AxisStencil &st, const double f[3])
 {
+  const int hi[3] = {st.lo[0] + st.n, st.lo[1] + st.n, st.lo[2] + st.n};
+  touch(st.lo, hi);
   coupling::spread(st, u_.data() + at(0, 0, 0), (std::ptrdiff_t) NX_, (std::ptrdiff_t) (NX_ * NY_), f);
 }
 

@@ -46,8 +46,15 @@ class HaloField {
   // The exact adjoint of fill with jump = 0: every halo entry is added to the interior entries
   // it would have been filled from, with the same weights, so the total over all ranks is
   // conserved to round-off. Only the owned nodes are defined afterwards.
+  // A field written by spread() keeps the bounding box of what may be non-zero: reduce moves
+  // and sends only that (a message is a box header and the box's rows), so its cost follows the
+  // particles, not the lattice.
   void reduce(double offset);
+  // Zero the field: the box written since the last clear, or all of it the first time.
   void clear();
+  // The box of owned nodes (global x, local y and z; hi exclusive) that may be non-zero after
+  // reduce; false if there is none.
+  bool owned_box(int lo[3], int hi[3]) const;
 
   // Stencil of a point at node coordinates s (s[0] global, wrapped into [-1/2, Nx-1/2); s[1],
   // s[2] local); false if it reaches beyond the halo (NaN included).
@@ -64,9 +71,17 @@ class HaloField {
   std::vector<double> sbuf_[2], rbuf_[2];
   std::vector<std::vector<double>> xsend_, xrecv_;
 
-  void x_rows(bool adjoint);
-  void face(int d, double offset, double jump, bool adjoint);
-  void x_wrap(bool adjoint);
+  int blo_[3], bhi_[3];    // bounding box of what spread and reduce wrote (empty: blo_ >= bhi_)
+  bool all_dirty_ = false;
+  void touch(const int lo[3], const int hi[3]);
+  bool clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const;
+
+  void x_rows();
+  void x_rows_reduce();
+  void face(int d, double offset, double jump);
+  void face_reduce(int d, double offset);
+  void x_wrap();
+  void x_wrap_reduce();
   void box_ranges(int d, int lo[3], int hi[3], int side, bool halo) const;
 };
 

@@ -502,10 +502,13 @@ double FixBloodlbFluid::node_force(int d, std::size_t id) const
 }
 
 // Sum the spread forces over ranks and images and hand them to the collision as a force density.
+// Only the box the particles' forces reached is converted, and the last step's box cleared: with
+// few particles the cost is theirs, not the lattice's.
 void FixBloodlbFluid::apply_force_field()
 {
   ffield_->reduce(field_tilt_ / dx_);
   auto &lat = grid_->lattice();
+  const int x0 = grid_->decomposition().lo(0);
   const double conv = lu_.force_density_to_lattice(1.0 / (dx_ * dx_ * dx_));
   const double *src = ffield_->data();
   double *dst[3];
@@ -513,13 +516,34 @@ void FixBloodlbFluid::apply_force_field()
     dst[c] = nodeforce_.get() + c * lat.nodes_with_halo();
     forcing_.field[c] = dst[c];
   }
-  for (int k = 0; k < lat.nz(); ++k)
-    for (int j = 0; j < lat.ny(); ++j) {
-      const double *row = src + ffield_->at(grid_->decomposition().lo(0), j, k);
-      const std::size_t out = lat.idx(0, j, k);
-      for (int i = 0; i < lat.nx(); ++i)
+  if (nf_lo_[0] > nf_hi_[0]) {    // everywhere (a new array, or a restart's)
+    nf_lo_[0] = nf_lo_[1] = nf_lo_[2] = 0;
+    nf_hi_[0] = lat.nx();
+    nf_hi_[1] = lat.ny();
+    nf_hi_[2] = lat.nz();
+  }
+  for (int k = nf_lo_[2]; k < nf_hi_[2]; ++k)
+    for (int j = nf_lo_[1]; j < nf_hi_[1]; ++j)
+      for (int c = 0; c < 3; ++c)
+        std::fill(dst[c] + lat.idx(nf_lo_[0], j, k), dst[c] + lat.idx(nf_hi_[0], j, k), 0.0);
+  int lo[3], hi[3];
+  if (!ffield_->owned_box(lo, hi)) {
+    nf_hi_[0] = nf_hi_[1] = nf_hi_[2] = nf_lo_[0] = nf_lo_[1] = nf_lo_[2] = 0;
+    return;
+  }
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j) {
+      const double *row = src + ffield_->at(lo[0], j, k);
+      const std::size_t out = lat.idx(lo[0] - x0, j, k);
+      for (int i = 0; i < hi[0] - lo[0]; ++i)
         for (int c = 0; c < 3; ++c) dst[c][out + i] = row[3 * i + c] * conv;
     }
+  nf_lo_[0] = lo[0] - x0;
+  nf_hi_[0] = hi[0] - x0;
+  for (int d = 1; d < 3; ++d) {
+    nf_lo_[d] = lo[d];
+    nf_hi_[d] = hi[d];
+  }
 }
 
 void FixBloodlbFluid::reset_dt()
@@ -859,6 +883,8 @@ void FixBloodlbFluid::restart(char *buf)
     const std::size_t n = lat.nodes_with_halo();
     nodeforce_ = bloodlb::aligned_alloc_doubles(3 * n);
     std::fill(nodeforce_.get(), nodeforce_.get() + 3 * n, 0.0);
+    nf_lo_[0] = 0;
+    nf_hi_[0] = -1;    // the next conversion clears all of it
     for (int d = 0; d < 3; ++d) {
       forcing_.field[d] = nodeforce_.get() + d * n;
       for (int k = 0; k < lat.nz(); ++k)
