@@ -13,7 +13,7 @@ using namespace bloodlb::coupling;
 TEST(Coupling, StencilWeightsSumToOneAndInterpolateLinearFieldsExactly)
 {
   const double s[3] = {2.3, -0.75, 7.999};
-  const Stencil st = trilinear(s);
+  const AxisStencil st = axis_stencil(Kernel::TRILINEAR, s);
   EXPECT_EQ(st.lo[0], 2);
   EXPECT_EQ(st.lo[1], -1);
   EXPECT_EQ(st.lo[2], 7);
@@ -21,7 +21,7 @@ TEST(Coupling, StencilWeightsSumToOneAndInterpolateLinearFieldsExactly)
   for (int dk = 0; dk < 2; ++dk)
     for (int dj = 0; dj < 2; ++dj)
       for (int di = 0; di < 2; ++di) {
-        const double w = st.weight(di, dj, dk);
+        const double w = st.w[0][di] * st.w[1][dj] * st.w[2][dk];
         EXPECT_GE(w, 0.0);
         sum += w;
         // a linear field a.x + b is reproduced at the point

@@ -1,6 +1,7 @@
 // Point-particle coupling to the lattice: the stencils (2, 3 and 4-point kernels) shared by
-// velocity interpolation and force spreading, and the lattice's own self-mobility of a point force, which two-way
-// coupling must subtract from a particle's bare mobility (Ahlrichs & Duenweg 1999).
+// velocity interpolation and force spreading, and the lattice's own self-mobility of a point
+// force, which two-way coupling must subtract from a particle's bare mobility (Ahlrichs &
+// Duenweg 1999).
 // No MPI, no LAMMPS.
 #pragma once
 
@@ -10,30 +11,6 @@
 namespace bloodlb {
 namespace coupling {
 
-// The 8 nodes around a point at node coordinates (s0, s1, s2) (node i sits at s = i) and their
-// weights; the same weights interpolate and spread, so spreading is interpolation's adjoint and
-// conserves the total force.
-struct Stencil {
-  int lo[3];       // lower corner (may be any integer; callers wrap or offset it)
-  double w[3];     // fractional position in the cell along each axis, in [0,1)
-  // weight of corner (di,dj,dk), each 0 or 1
-  double weight(int di, int dj, int dk) const
-  {
-    return (di ? w[0] : 1.0 - w[0]) * (dj ? w[1] : 1.0 - w[1]) * (dk ? w[2] : 1.0 - w[2]);
-  }
-};
-
-inline Stencil trilinear(const double s[3])
-{
-  Stencil st;
-  for (int d = 0; d < 3; ++d) {
-    const double f = std::floor(s[d]);
-    st.lo[d] = (int) f;
-    st.w[d] = s[d] - f;
-  }
-  return st;
-}
-
 // Immersed-boundary kernels phi(r), r in node spacings, of 2, 3 or 4 nodes per axis:
 //   TRILINEAR  1 - |r|                                            (2 nodes)
 //   ROMA3      Roma, Peskin & Berger (1999)                       (3 nodes)
@@ -42,8 +19,8 @@ inline Stencil trilinear(const double s[3])
 // All sum to one over the nodes (partition of unity); TRILINEAR, ROMA3 and PESKIN4 also have a
 // zero first moment, so they interpolate linear fields exactly; PESKIN4 and COSINE4 sum to 1/2
 // over even and odd nodes separately (no checkerboard), and ROMA3, PESKIN4, COSINE4 have a
-// constant sum of squares (1/2, 3/8, 3/8): the self-interaction of a point does not depend on
-// where it sits in the cell.
+// constant sum of squares (1/2, 3/8, 3/8), so that the self-interaction of a point hardly
+// depends on where it sits in the cell.
 enum class Kernel { TRILINEAR, ROMA3, PESKIN4, COSINE4 };
 int kernel_width(Kernel k);       // nodes per axis
 double kernel_phi(Kernel k, double r);
