@@ -64,7 +64,10 @@ void HaloField::touch(const int lo[3], const int hi[3])
   for (int d = 0; d < 3; ++d) {
     blo_[d] = empty ? lo[d] : std::min(blo_[d], lo[d]);
     bhi_[d] = empty ? hi[d] : std::max(bhi_[d], hi[d]);
+    boxes_.push_back(lo[d]);
   }
+  for (int d = 0; d < 3; ++d) boxes_.push_back(hi[d]);
+  box_volume_ += (std::size_t) (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
 }
 
 bool HaloField::clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const
@@ -76,32 +79,51 @@ bool HaloField::clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi
   return out_lo[0] < out_hi[0] && out_lo[1] < out_hi[1] && out_lo[2] < out_hi[2];
 }
 
+bool HaloField::use_bounding_box() const
+{
+  if (blo_[0] >= bhi_[0]) return false;
+  return box_volume_ >= (std::size_t) (bhi_[0] - blo_[0]) * (bhi_[1] - blo_[1]) * (bhi_[2] - blo_[2]);
+}
+
 void HaloField::clear()
 {
   if (all_dirty_) {
     std::fill(u_.begin(), u_.end(), 0.0);
     all_dirty_ = false;
   } else if (blo_[0] < bhi_[0]) {
-    for (int k = blo_[2]; k < bhi_[2]; ++k)
-      for (int j = blo_[1]; j < bhi_[1]; ++j) {
-        double *row = u_.data() + at(blo_[0], j, k);
-        std::fill(row, row + 3 * (bhi_[0] - blo_[0]), 0.0);
-      }
+    const bool bb = use_bounding_box();
+    const std::size_t nb = bb ? 1 : boxes_.size() / 6;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const int *lo = bb ? blo_ : &boxes_[6 * b], *hi = bb ? bhi_ : &boxes_[6 * b + 3];
+      for (int k = lo[2]; k < hi[2]; ++k)
+        for (int j = lo[1]; j < hi[1]; ++j) {
+          double *row = u_.data() + at(lo[0], j, k);
+          std::fill(row, row + 3 * (hi[0] - lo[0]), 0.0);
+        }
+    }
   }
   for (int d = 0; d < 3; ++d) blo_[d] = bhi_[d] = 0;
+  boxes_.clear();
+  box_volume_ = 0;
 }
 
-bool HaloField::owned_box(int lo[3], int hi[3]) const
+void HaloField::owned_runs(std::vector<int> &runs) const
 {
   const int own_lo[3] = {dec_.lo(0), 0, 0}, own_hi[3] = {dec_.lo(0) + dec_.count(0), n_[1], n_[2]};
-  if (all_dirty_) {
+  const bool bb = all_dirty_ || use_bounding_box();
+  const std::size_t nb = bb ? 1 : boxes_.size() / 6;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int *lo = all_dirty_ ? own_lo : bb ? blo_ : &boxes_[6 * b];
+    const int *hi = all_dirty_ ? own_hi : bb ? bhi_ : &boxes_[6 * b + 3];
+    int l[3], h[3];
     for (int d = 0; d < 3; ++d) {
-      lo[d] = own_lo[d];
-      hi[d] = own_hi[d];
+      l[d] = std::max(lo[d], own_lo[d]);
+      h[d] = std::min(hi[d], own_hi[d]);
     }
-    return true;
+    if (l[0] >= h[0] || l[1] >= h[1] || l[2] >= h[2]) continue;
+    for (int k = l[2]; k < h[2]; ++k)
+      for (int j = l[1]; j < h[1]; ++j) runs.insert(runs.end(), {l[0], h[0], j, k});
   }
-  return clip(own_lo, own_hi, lo, hi);
 }
 
 namespace {

@@ -50,11 +50,12 @@ class HaloField {
   // and sends only that (a message is a box header and the box's rows), so its cost follows the
   // particles, not the lattice.
   void reduce(double offset);
-  // Zero the field: the box written since the last clear, or all of it the first time.
+  // Zero the field: what was written since the last clear (each spread's stencil and each box
+  // the reduce added to, or their bounding box where that is smaller), or all of it the first time.
   void clear();
-  // The box of owned nodes (global x, local y and z; hi exclusive) that may be non-zero after
-  // reduce; false if there is none.
-  bool owned_box(int lo[3], int hi[3]) const;
+  // Rows of owned nodes that may be non-zero after reduce, as (i0, i1, j, k) runs appended to
+  // `runs` (global x i0 <= i < i1, local j and k); runs may overlap.
+  void owned_runs(std::vector<int> &runs) const;
 
   // Stencil of a point at node coordinates s (s[0] global, wrapped into [-1/2, Nx-1/2); s[1],
   // s[2] local); false if it reaches beyond the halo (NaN included).
@@ -72,6 +73,10 @@ class HaloField {
   std::vector<std::vector<double>> xsend_, xrecv_;
 
   int blo_[3], bhi_[3];    // bounding box of what spread and reduce wrote (empty: blo_ >= bhi_)
+  std::vector<int> boxes_;    // the boxes themselves, 6 values each (lo, hi)
+  std::size_t box_volume_ = 0;    // their total number of nodes
+  // the boxes to visit: boxes_, or only the bounding box where it has fewer nodes
+  bool use_bounding_box() const;
   bool all_dirty_ = false;
   void touch(const int lo[3], const int hi[3]);
   bool clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const;

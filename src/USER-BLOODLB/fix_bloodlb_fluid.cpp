@@ -502,8 +502,8 @@ double FixBloodlbFluid::node_force(int d, std::size_t id) const
 }
 
 // Sum the spread forces over ranks and images and hand them to the collision as a force density.
-// Only the box the particles' forces reached is converted, and the last step's box cleared: with
-// few particles the cost is theirs, not the lattice's.
+// Only the nodes the particles' forces reached are converted, and the last step's cleared: the
+// cost is the particles', not the lattice's.
 void FixBloodlbFluid::apply_force_field()
 {
   ffield_->reduce(field_tilt_ / dx_);
@@ -516,33 +516,28 @@ void FixBloodlbFluid::apply_force_field()
     dst[c] = nodeforce_.get() + c * lat.nodes_with_halo();
     forcing_.field[c] = dst[c];
   }
-  if (nf_lo_[0] > nf_hi_[0]) {    // everywhere (a new array, or a restart's)
-    nf_lo_[0] = nf_lo_[1] = nf_lo_[2] = 0;
-    nf_hi_[0] = lat.nx();
-    nf_hi_[1] = lat.ny();
-    nf_hi_[2] = lat.nz();
+  if (nodeforce_all_) {    // a new array, or a restart's
+    nodeforce_runs_.clear();
+    for (int k = 0; k < lat.nz(); ++k)
+      for (int j = 0; j < lat.ny(); ++j) nodeforce_runs_.insert(nodeforce_runs_.end(), {0, lat.nx(), j, k});
+    nodeforce_all_ = false;
   }
-  for (int k = nf_lo_[2]; k < nf_hi_[2]; ++k)
-    for (int j = nf_lo_[1]; j < nf_hi_[1]; ++j)
-      for (int c = 0; c < 3; ++c)
-        std::fill(dst[c] + lat.idx(nf_lo_[0], j, k), dst[c] + lat.idx(nf_hi_[0], j, k), 0.0);
-  int lo[3], hi[3];
-  if (!ffield_->owned_box(lo, hi)) {
-    nf_hi_[0] = nf_hi_[1] = nf_hi_[2] = nf_lo_[0] = nf_lo_[1] = nf_lo_[2] = 0;
-    return;
+  // the last step's runs (overlapping runs make these assignments idempotent)
+  for (std::size_t r = 0; r < nodeforce_runs_.size(); r += 4) {
+    const int *run = &nodeforce_runs_[r];
+    for (int c = 0; c < 3; ++c)
+      std::fill(dst[c] + lat.idx(run[0], run[2], run[3]), dst[c] + lat.idx(run[1], run[2], run[3]), 0.0);
   }
-  for (int k = lo[2]; k < hi[2]; ++k)
-    for (int j = lo[1]; j < hi[1]; ++j) {
-      const double *row = src + ffield_->at(lo[0], j, k);
-      const std::size_t out = lat.idx(lo[0] - x0, j, k);
-      for (int i = 0; i < hi[0] - lo[0]; ++i)
-        for (int c = 0; c < 3; ++c) dst[c][out + i] = row[3 * i + c] * conv;
-    }
-  nf_lo_[0] = lo[0] - x0;
-  nf_hi_[0] = hi[0] - x0;
-  for (int d = 1; d < 3; ++d) {
-    nf_lo_[d] = lo[d];
-    nf_hi_[d] = hi[d];
+  nodeforce_runs_.clear();
+  ffield_->owned_runs(nodeforce_runs_);
+  for (std::size_t r = 0; r < nodeforce_runs_.size(); r += 4) {
+    int *run = &nodeforce_runs_[r];
+    const double *row = src + ffield_->at(run[0], run[2], run[3]);
+    run[0] -= x0;
+    run[1] -= x0;
+    const std::size_t out = lat.idx(run[0], run[2], run[3]);
+    for (int i = 0; i < run[1] - run[0]; ++i)
+      for (int c = 0; c < 3; ++c) dst[c][out + i] = row[3 * i + c] * conv;
   }
 }
 
@@ -883,8 +878,7 @@ void FixBloodlbFluid::restart(char *buf)
     const std::size_t n = lat.nodes_with_halo();
     nodeforce_ = bloodlb::aligned_alloc_doubles(3 * n);
     std::fill(nodeforce_.get(), nodeforce_.get() + 3 * n, 0.0);
-    nf_lo_[0] = 0;
-    nf_hi_[0] = -1;    // the next conversion clears all of it
+    nodeforce_all_ = true;    // the next conversion clears all of it
     for (int d = 0; d < 3; ++d) {
       forcing_.field[d] = nodeforce_.get() + d * n;
       for (int k = 0; k < lat.nz(); ++k)

@@ -120,8 +120,10 @@ class FixBloodlbFluid : public Fix {
   bool force_field_ = false;
   std::unique_ptr<bloodlb::HaloField> ffield_;    // spread point forces (force units)
   bloodlb::AlignedArray nodeforce_;  // the same, reduced, as lattice-layout force density
-  int nf_lo_[3] = {0, 0, 0}, nf_hi_[3] = {-1, -1, -1};    // where nodeforce_ may be non-zero (lattice
-                                                          // indices; lo > hi: everywhere)
+  // where nodeforce_ may be non-zero: runs (i0, i1, j, k) of lattice indices; everywhere if
+  // nodeforce_all_
+  std::vector<int> nodeforce_runs_;
+  bool nodeforce_all_ = true;
   void apply_force_field();
   double node_force(int d, std::size_t id) const;    // uniform + per-node, lattice units
   void report_bad_node();    // ends the run with an error
