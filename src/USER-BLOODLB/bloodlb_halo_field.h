@@ -20,8 +20,8 @@ namespace bloodlb {
 
 class HaloField {
  public:
-  // H halo layers; every rank must have at least H nodes along each direction (checked by the
-  // caller, which can say so in its own words: fits()).
+  // H halo layers; every rank must have at least H nodes along y and z, and the lattice at
+  // least H along x (checked by the caller, which can say so in its own words: fits()).
   HaloField(MPI_Comm comm, const Decomposition &dec, int H);
   static bool fits(const Decomposition &dec, int H);
 
