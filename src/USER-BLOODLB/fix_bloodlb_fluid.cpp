@@ -539,6 +539,9 @@ void FixBloodlbFluid::apply_force_field()
     for (int i = 0; i < run[1] - run[0]; ++i)
       for (int c = 0; c < 3; ++c) dst[c][out + i] = row[3 * i + c] * conv;
   }
+  // no spread force on this rank's nodes: its sweep needs no per-node force (the uniform-force
+  // sweep is cheaper than reading a field of zeros)
+  if (nodeforce_runs_.empty()) forcing_.field[0] = forcing_.field[1] = forcing_.field[2] = nullptr;
 }
 
 void FixBloodlbFluid::reset_dt()
