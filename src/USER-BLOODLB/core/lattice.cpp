@@ -264,7 +264,8 @@ template <int FMODE, bool NT, bool VOUT, bool PHASE> StepStats Lattice::sweep(co
   bool vnt = false;    // stream the velocity output as well
   if constexpr (VOUT && NT && W > 1) {
     auto line = [](const double *p) { return reinterpret_cast<std::uintptr_t>(p) % 64 == 0; };
-    vnt = line(vo->u[0]) && line(vo->u[1]) && line(vo->u[2]) && vo->sy % 8 == 0 && vo->sz % 8 == 0;
+    vnt = vo->sx == 1 && line(vo->u[0]) && line(vo->u[1]) && line(vo->u[2]) && vo->sy % 8 == 0 &&
+          vo->sz % 8 == 0;
   }
   if (xcap) {
     xcap_[0].resize(face_size(0));
@@ -286,7 +287,9 @@ template <int FMODE, bool NT, bool VOUT, bool PHASE> StepStats Lattice::sweep(co
       double *cap_hi = xcap ? xcap_[1].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
       double *ux = nullptr, *uy = nullptr, *uz = nullptr;
       double vscale = 0.0;
+      std::size_t sx = 1;
       if constexpr (VOUT) {
+        sx = vo->sx;
         const std::size_t at = (std::size_t) j * vo->sy + (std::size_t) k * vo->sz;
         ux = vo->u[0] + at;
         uy = vo->u[1] + at;
@@ -318,7 +321,13 @@ template <int FMODE, bool NT, bool VOUT, bool PHASE> StepStats Lattice::sweep(co
             post_moments(out, r, jx, jy, jz, seq);
             const vd s = (vd{} + vscale) / r;
             const vd vx = (jx - 0.5 * gx) * s, vy = (jy - 0.5 * gy) * s, vz = (jz - 0.5 * gz) * s;
-            if (vnt) {
+            if (sx != 1) {
+              for (int l = 0; l < W; ++l) {
+                ux[(i + l) * sx] = vx[l];
+                uy[(i + l) * sx] = vy[l];
+                uz[(i + l) * sx] = vz[l];
+              }
+            } else if (vnt) {
               store_nt(ux + i, vx);
               store_nt(uy + i, vy);
               store_nt(uz + i, vz);
@@ -378,9 +387,9 @@ template <int FMODE, bool NT, bool VOUT, bool PHASE> StepStats Lattice::sweep(co
           vd r, jx, jy, jz;
           post_moments(vout, r, jx, jy, jz, seq);
           const vd sc = (vd{} + vscale) / r;
-          ux[i] = lane0((jx - 0.5 * gx) * sc);
-          uy[i] = lane0((jy - 0.5 * gy) * sc);
-          uz[i] = lane0((jz - 0.5 * gz) * sc);
+          ux[i * sx] = lane0((jx - 0.5 * gx) * sc);
+          uy[i * sx] = lane0((jy - 0.5 * gy) * sc);
+          uz[i * sx] = lane0((jz - 0.5 * gz) * sc);
         }
         for (int q = 0; q < Q; ++q) dst[q][i] = out[q];
         if (xwrap) {

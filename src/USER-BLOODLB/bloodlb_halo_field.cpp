@@ -1,0 +1,467 @@
+#include "bloodlb_halo_field.h"
+
+#include "bloodlb_comm.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace bloodlb {
+
+namespace {
+// Halo node at global x index i of a row across the sheared boundary is the image interpolated
+// from owner nodes a and b = a+1 (wrapped) with weight wa on a; side 0: below (image at
+// x + offset), side 1: above (x - offset). fill reads through it and reduce spreads back
+// through it, so the two stay exact adjoints.
+struct ImageTap {
+  int a, b;
+  double wa;
+};
+ImageTap image_tap(int i, int side, const LeShift &sh, int Nx)
+{
+  int a = side == 0 ? i + sh.n : i - sh.n - 1;
+  a = ((a % Nx) + Nx) % Nx;
+  return {a, (a + 1) % Nx, side == 0 ? 1.0 - sh.s : sh.s};
+}
+}    // namespace
+
+bool HaloField::fits(const Decomposition &dec, int H)
+{
+  if (dec.N[0] < H) return false;
+  for (int d = 1; d < 3; ++d)
+    for (int c = 0; c < dec.P[d]; ++c)
+      if (dec.cut[d][c + 1] - dec.cut[d][c] < H) return false;
+  return true;
+}
+
+HaloField::HaloField(MPI_Comm comm, const Decomposition &dec, int H) : comm_(comm), dec_(dec), H_(H)
+{
+  if (!fits(dec, H)) throw std::invalid_argument("HaloField: a rank has fewer nodes than halo layers");
+  n_[0] = dec.N[0];
+  for (int d = 1; d < 3; ++d) n_[d] = dec.count(d);
+  NX_ = n_[0] + 2 * H;
+  NY_ = n_[1] + 2 * H;
+  NZ_ = n_[2] + 2 * H;
+  u_.assign(3 * NX_ * NY_ * NZ_, 0.0);
+  for (int d = 0; d < 3; ++d) blo_[d] = bhi_[d] = 0;
+}
+
+VelocityOut HaloField::interior_output(double scale)
+{
+  VelocityOut vo;
+  for (int c = 0; c < 3; ++c) vo.u[c] = u_.data() + at(dec_.lo(0), 0, 0) + c;
+  vo.sx = 3;
+  vo.sy = 3 * NX_;
+  vo.sz = 3 * NX_ * NY_;
+  vo.scale = scale;
+  all_dirty_ = true;    // written by the sweep: no box describes it
+  return vo;
+}
+
+void HaloField::touch(const int lo[3], const int hi[3])
+{
+  if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) return;
+  const bool empty = blo_[0] >= bhi_[0];
+  for (int d = 0; d < 3; ++d) {
+    blo_[d] = empty ? lo[d] : std::min(blo_[d], lo[d]);
+    bhi_[d] = empty ? hi[d] : std::max(bhi_[d], hi[d]);
+    boxes_.push_back(lo[d]);
+  }
+  for (int d = 0; d < 3; ++d) boxes_.push_back(hi[d]);
+  box_volume_ += (std::size_t) (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+}
+
+bool HaloField::clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const
+{
+  for (int d = 0; d < 3; ++d) {
+    out_lo[d] = std::max(lo[d], blo_[d]);
+    out_hi[d] = std::min(hi[d], bhi_[d]);
+  }
+  return out_lo[0] < out_hi[0] && out_lo[1] < out_hi[1] && out_lo[2] < out_hi[2];
+}
+
+bool HaloField::use_bounding_box() const
+{
+  if (blo_[0] >= bhi_[0]) return false;
+  return box_volume_ >= (std::size_t) (bhi_[0] - blo_[0]) * (bhi_[1] - blo_[1]) * (bhi_[2] - blo_[2]);
+}
+
+void HaloField::clear()
+{
+  if (all_dirty_) {
+    std::fill(u_.begin(), u_.end(), 0.0);
+    all_dirty_ = false;
+  } else if (blo_[0] < bhi_[0]) {
+    const bool bb = use_bounding_box();
+    const std::size_t nb = bb ? 1 : boxes_.size() / 6;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const int *lo = bb ? blo_ : &boxes_[6 * b], *hi = bb ? bhi_ : &boxes_[6 * b + 3];
+      for (int k = lo[2]; k < hi[2]; ++k)
+        for (int j = lo[1]; j < hi[1]; ++j) {
+          double *row = u_.data() + at(lo[0], j, k);
+          std::fill(row, row + 3 * (hi[0] - lo[0]), 0.0);
+        }
+    }
+  }
+  for (int d = 0; d < 3; ++d) blo_[d] = bhi_[d] = 0;
+  boxes_.clear();
+  box_volume_ = 0;
+}
+
+void HaloField::owned_runs(std::vector<int> &runs) const
+{
+  const int own_lo[3] = {dec_.lo(0), 0, 0}, own_hi[3] = {dec_.lo(0) + dec_.count(0), n_[1], n_[2]};
+  const bool bb = all_dirty_ || use_bounding_box();
+  const std::size_t nb = bb ? 1 : boxes_.size() / 6;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int *lo = all_dirty_ ? own_lo : bb ? blo_ : &boxes_[6 * b];
+    const int *hi = all_dirty_ ? own_hi : bb ? bhi_ : &boxes_[6 * b + 3];
+    int l[3], h[3];
+    for (int d = 0; d < 3; ++d) {
+      l[d] = std::max(lo[d], own_lo[d]);
+      h[d] = std::min(hi[d], own_hi[d]);
+    }
+    if (l[0] >= h[0] || l[1] >= h[1] || l[2] >= h[2]) continue;
+    for (int k = l[2]; k < h[2]; ++k)
+      for (int j = l[1]; j < h[1]; ++j) runs.insert(runs.end(), {l[0], h[0], j, k});
+  }
+}
+
+namespace {
+// A reduce message: the box it covers (6 values) and then its rows, 3 values per node. An empty
+// box has no rows.
+std::size_t box_values(const int lo[3], const int hi[3])
+{
+  return 3 * (std::size_t) (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+}
+void put_header(double *b, const int lo[3], const int hi[3])
+{
+  for (int d = 0; d < 3; ++d) {
+    b[d] = lo[d];
+    b[3 + d] = hi[d];
+  }
+}
+bool get_header(const double *b, int lo[3], int hi[3])
+{
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = (int) b[d];
+    hi[d] = (int) b[3 + d];
+  }
+  return lo[0] < hi[0] && lo[1] < hi[1] && lo[2] < hi[2];
+}
+const int EMPTY_LO[3] = {0, 0, 0}, EMPTY_HI[3] = {0, 0, 0};
+}    // namespace
+
+// The rows of the interior y and z nodes over the whole x extent: each x rank of the same y and
+// z coordinates owns a segment, and sends it to the others.
+void HaloField::x_rows()
+{
+  const int P0 = dec_.P[0];
+  if (P0 == 1) return;
+  const int ny = n_[1], nz = n_[2];
+  const int mylo = dec_.lo(0), mycount = dec_.count(0);
+  xsend_.resize(1);
+  xrecv_.resize(P0);
+  xsend_[0].resize(3 * (std::size_t) mycount * ny * nz);
+  double *p = xsend_[0].data();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double *row = u_.data() + at(mylo, j, k);
+      p = std::copy(row, row + 3 * mycount, p);
+    }
+  NeighbourExchange ex(comm_);
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int peer = dec_.rank_of(q, dec_.loc[1], dec_.loc[2]);
+    xrecv_[q].resize(3 * (std::size_t) (dec_.cut[0][q + 1] - dec_.cut[0][q]) * ny * nz);
+    ex.recv(peer, TAG_FIELD_X_GATHER, xrecv_[q].data(), xrecv_[q].size());
+    ex.send(peer, TAG_FIELD_X_GATHER, xsend_[0].data(), xsend_[0].size());
+  }
+  ex.wait();
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int x0 = dec_.cut[0][q], count = dec_.cut[0][q + 1] - x0;
+    const double *b = xrecv_[q].data();
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j, b += 3 * count) std::copy(b, b + 3 * count, u_.data() + at(x0, j, k));
+  }
+}
+
+// Adjoint of x_rows: what a rank holds on another's segment goes to that owner, which adds it.
+void HaloField::x_rows_reduce()
+{
+  const int P0 = dec_.P[0];
+  if (P0 == 1) return;
+  const int ny = n_[1], nz = n_[2];
+  xsend_.resize(P0);
+  xrecv_.resize(P0);
+  NeighbourExchange ex(comm_);
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int peer = dec_.rank_of(q, dec_.loc[1], dec_.loc[2]);
+    const int seg_lo[3] = {dec_.cut[0][q], 0, 0}, seg_hi[3] = {dec_.cut[0][q + 1], ny, nz};
+    const int mine_lo[3] = {dec_.lo(0), 0, 0}, mine_hi[3] = {dec_.lo(0) + dec_.count(0), ny, nz};
+    xrecv_[q].resize(6 + box_values(mine_lo, mine_hi));
+    ex.recv(peer, TAG_FIELD_X_REDUCE, xrecv_[q].data(), xrecv_[q].size());
+    int lo[3], hi[3];
+    const bool any = clip(seg_lo, seg_hi, lo, hi);
+    std::vector<double> &b = xsend_[q];
+    b.resize(6 + (any ? box_values(lo, hi) : 0));
+    put_header(b.data(), any ? lo : EMPTY_LO, any ? hi : EMPTY_HI);
+    double *p = b.data() + 6;
+    if (any)
+      for (int k = lo[2]; k < hi[2]; ++k)
+        for (int j = lo[1]; j < hi[1]; ++j) {
+          const double *row = u_.data() + at(lo[0], j, k);
+          p = std::copy(row, row + 3 * (hi[0] - lo[0]), p);
+        }
+    ex.send(peer, TAG_FIELD_X_REDUCE, b.data(), b.size());
+  }
+  ex.wait();
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    int lo[3], hi[3];
+    if (!get_header(xrecv_[q].data(), lo, hi)) continue;
+    const double *b = xrecv_[q].data() + 6;
+    const int len = 3 * (hi[0] - lo[0]);
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j, b += len) {
+        double *row = u_.data() + at(lo[0], j, k);
+        for (int m = 0; m < len; ++m) row[m] += b[m];
+      }
+    touch(lo, hi);
+  }
+}
+
+// Region of a face message along d (1 or 2) over the x extent [0, Nx): side 0 low, 1 high;
+// halo: the H halo layers, else the H interior layers next to them. For z the y halos are
+// included (y is exchanged first).
+void HaloField::box_ranges(int d, int lo[3], int hi[3], int side, bool halo) const
+{
+  lo[0] = 0;
+  hi[0] = n_[0];
+  for (int e = 1; e < 3; ++e) {
+    lo[e] = e < d ? -H_ : 0;
+    hi[e] = e < d ? n_[e] + H_ : n_[e];
+  }
+  if (halo) {
+    lo[d] = side ? n_[d] : -H_;
+    hi[d] = side ? n_[d] + H_ : 0;
+  } else {
+    lo[d] = side ? n_[d] - H_ : 0;
+    hi[d] = side ? n_[d] : H_;
+  }
+}
+
+namespace {
+struct Faces {
+  int peer[2];
+  bool across[2];    // my low side faces the sheared boundary on the bottom ranks, the high side on the top
+};
+Faces faces(const Decomposition &dec, int d)
+{
+  const int P = dec.P[d], me = dec.loc[d];
+  int c[3] = {dec.loc[0], dec.loc[1], dec.loc[2]};
+  Faces f;
+  c[d] = (me + P - 1) % P;
+  f.peer[0] = dec.rank_of(c[0], c[1], c[2]);
+  c[d] = (me + 1) % P;
+  f.peer[1] = dec.rank_of(c[0], c[1], c[2]);
+  f.across[0] = d == 1 && me == 0;
+  f.across[1] = d == 1 && me == P - 1;
+  return f;
+}
+}    // namespace
+
+// One direction of the neighbour exchange of H layers. Along y, a halo across the global
+// boundary is the other end's layer seen through the Lees-Edwards shift: each of its nodes is
+// interpolated from two owner nodes (image_tap) and its x component jumps.
+void HaloField::face(int d, double offset, double jump)
+{
+  const int Nx = n_[0];
+  const Faces fc = faces(dec_, d);
+  const LeShift sh = le_shift(offset, Nx);
+  const int up = face_tag(TAG_FIELD_FILL_UP, d), down = face_tag(TAG_FIELD_FILL_DOWN, d);
+  NeighbourExchange ex(comm_);
+  std::size_t count = 0;
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3];
+    box_ranges(d, lo, hi, side, false);
+    count = box_values(lo, hi);
+    sbuf_[side].resize(count);
+    rbuf_[side].resize(count);
+    double *b = sbuf_[side].data();
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j) {
+        const double *row = u_.data() + at(0, j, k);
+        b = std::copy(row, row + 3 * Nx, b);
+      }
+    // a message received on my low side travelled up from the lower neighbour
+    ex.recv(fc.peer[side], side == 0 ? up : down, rbuf_[side].data(), count);
+  }
+  for (int side = 0; side < 2; ++side) ex.send(fc.peer[side], side == 0 ? down : up, sbuf_[side].data(), count);
+  ex.wait();
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3];
+    box_ranges(d, lo, hi, side, true);
+    const double du = side == 0 ? -jump : jump;    // below the image slides with -U, above +U
+    const double *b = rbuf_[side].data();
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j, b += 3 * Nx) {
+        double *row = u_.data() + at(0, j, k);
+        if (!fc.across[side]) {
+          std::copy(b, b + 3 * Nx, row);
+          continue;
+        }
+        for (int i = 0; i < Nx; ++i) {
+          const ImageTap tp = image_tap(i, side, sh, Nx);
+          for (int c = 0; c < 3; ++c) {
+            double v = tp.wa * b[3 * tp.a + c] + (1.0 - tp.wa) * b[3 * tp.b + c];
+            if (c == 0) v += du;
+            row[3 * i + c] = v;
+          }
+        }
+      }
+  }
+}
+
+// Adjoint of face: the written part of each halo goes back to the neighbour, which adds it to
+// the layers it was filled from; across the sheared boundary each halo value is spread back onto
+// the two owner nodes it was interpolated from, with the same weights.
+void HaloField::face_reduce(int d, double offset)
+{
+  const int Nx = n_[0];
+  const Faces fc = faces(dec_, d);
+  const LeShift sh = le_shift(offset, Nx);
+  const int up = face_tag(TAG_FIELD_REDUCE_UP, d), down = face_tag(TAG_FIELD_REDUCE_DOWN, d);
+  NeighbourExchange ex(comm_);
+  std::vector<double> row;
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3], blo[3], bhi[3];
+    box_ranges(d, lo, hi, side, true);
+    rbuf_[side].resize(6 + box_values(lo, hi));
+    const bool any = clip(lo, hi, blo, bhi);
+    if (any && fc.across[side]) {    // the shift moves values anywhere along x
+      blo[0] = 0;
+      bhi[0] = Nx;
+    }
+    sbuf_[side].resize(6 + (any ? box_values(blo, bhi) : 0));
+    double *b = sbuf_[side].data();
+    // the header gives the layers along d counted from the halo's first, the receiver's frame
+    if (any) {
+      const int rel_lo[3] = {blo[0], d == 1 ? blo[1] - lo[1] : blo[1], d == 2 ? blo[2] - lo[2] : blo[2]};
+      const int rel_hi[3] = {bhi[0], d == 1 ? bhi[1] - lo[1] : bhi[1], d == 2 ? bhi[2] - lo[2] : bhi[2]};
+      put_header(b, rel_lo, rel_hi);
+    } else
+      put_header(b, EMPTY_LO, EMPTY_HI);
+    b += 6;
+    if (any)
+      for (int k = blo[2]; k < bhi[2]; ++k)
+        for (int j = blo[1]; j < bhi[1]; ++j) {
+          const double *src = u_.data() + at(0, j, k);
+          if (!fc.across[side]) {
+            b = std::copy(src + 3 * blo[0], src + 3 * bhi[0], b);
+            continue;
+          }
+          std::fill(b, b + 3 * Nx, 0.0);
+          for (int i = 0; i < Nx; ++i) {
+            const ImageTap tp = image_tap(i, side, sh, Nx);
+            for (int c = 0; c < 3; ++c) {
+              b[3 * tp.a + c] += tp.wa * src[3 * i + c];
+              b[3 * tp.b + c] += (1.0 - tp.wa) * src[3 * i + c];
+            }
+          }
+          b += 3 * Nx;
+        }
+    ex.recv(fc.peer[side], side == 0 ? up : down, rbuf_[side].data(), rbuf_[side].size());
+  }
+  for (int side = 0; side < 2; ++side)
+    ex.send(fc.peer[side], side == 0 ? down : up, sbuf_[side].data(), sbuf_[side].size());
+  ex.wait();
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3], blo[3], bhi[3];
+    if (!get_header(rbuf_[side].data(), blo, bhi)) continue;
+    box_ranges(d, lo, hi, side, false);
+    blo[d] += lo[d];
+    bhi[d] += lo[d];
+    const double *b = rbuf_[side].data() + 6;
+    const int len = 3 * (bhi[0] - blo[0]);
+    for (int k = blo[2]; k < bhi[2]; ++k)
+      for (int j = blo[1]; j < bhi[1]; ++j, b += len) {
+        double *dst = u_.data() + at(blo[0], j, k);
+        for (int m = 0; m < len; ++m) dst[m] += b[m];
+      }
+    touch(blo, bhi);
+  }
+}
+
+// The H columns beyond each x end are periodic copies, so that a stencil needs no wrap.
+void HaloField::x_wrap()
+{
+  const int H = H_, Nx = n_[0];
+  for (int k = -H; k < n_[2] + H; ++k)
+    for (int j = -H; j < n_[1] + H; ++j) {
+      double *row = u_.data() + at(0, j, k);
+      std::copy(row + 3 * (Nx - H), row + 3 * Nx, row - 3 * H);
+      std::copy(row, row + 3 * H, row + 3 * Nx);
+    }
+}
+
+void HaloField::x_wrap_reduce()
+{
+  const int H = H_, Nx = n_[0];
+  if (blo_[0] >= bhi_[0] || (blo_[0] >= 0 && bhi_[0] <= Nx)) return;
+  const bool below = blo_[0] < 0, above = bhi_[0] > Nx;
+  for (int k = blo_[2]; k < bhi_[2]; ++k)
+    for (int j = blo_[1]; j < bhi_[1]; ++j) {
+      double *row = u_.data() + at(0, j, k);
+      for (int m = 0; m < 3 * H; ++m) {
+        if (below) row[3 * (Nx - H) + m] += row[m - 3 * H];
+        if (above) row[m] += row[3 * Nx + m];
+      }
+    }
+  const int top[3] = {Nx - H, blo_[1], blo_[2]}, top_hi[3] = {Nx, bhi_[1], bhi_[2]};
+  const int bot[3] = {0, blo_[1], blo_[2]}, bot_hi[3] = {H, bhi_[1], bhi_[2]};
+  if (below) touch(top, top_hi);
+  if (above) touch(bot, bot_hi);
+}
+
+void HaloField::fill(double offset, double jump)
+{
+  x_rows();
+  face(1, offset, jump);
+  face(2, 0.0, 0.0);
+  x_wrap();
+}
+
+void HaloField::reduce(double offset)
+{
+  x_wrap_reduce();
+  face_reduce(2, 0.0);
+  face_reduce(1, offset);
+  x_rows_reduce();
+}
+
+bool HaloField::stencil(coupling::Kernel k, const double s[3], coupling::AxisStencil &st) const
+{
+  // (a coarse range first, which NaN fails too, so that the stencil's integer corner is defined)
+  for (int d = 0; d < 3; ++d)
+    if (!(s[d] >= -H_ - 1.0 && s[d] <= n_[d] + H_)) return false;
+  st = coupling::axis_stencil(k, s);
+  for (int d = 0; d < 3; ++d)
+    if (st.lo[d] < -H_ || st.lo[d] + st.n > n_[d] + H_) return false;
+  return true;
+}
+
+void HaloField::interpolate(const coupling::AxisStencil &st, double u[3]) const
+{
+  coupling::interpolate(st, u_.data() + at(0, 0, 0), (std::ptrdiff_t) NX_, (std::ptrdiff_t) (NX_ * NY_), u);
+}
+
+void HaloField::spread(const coupling::AxisStencil &st, const double f[3])
+{
+  const int hi[3] = {st.lo[0] + st.n, st.lo[1] + st.n, st.lo[2] + st.n};
+  touch(st.lo, hi);
+  coupling::spread(st, u_.data() + at(0, 0, 0), (std::ptrdiff_t) NX_, (std::ptrdiff_t) (NX_ * NY_), f);
+}
+
+}    // namespace bloodlb

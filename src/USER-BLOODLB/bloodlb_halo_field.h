@@ -1,0 +1,93 @@
+// A three-component per-node field on a rank's block of the fluid lattice with H halo layers in
+// y and z and the whole periodic x extent (plus H wrapped columns each side), for coupling points (nanoparticles, membrane vertices) to the fluid: the fluid
+// velocity they are advected with and the point forces they spread back. One type owns the
+// layout (the three components of a node stored together, so one interpolation touches few
+// cache lines), the stencil bounds, interpolation and spreading (core/coupling), and the halo
+// fill and its exact adjoint, the reduce, across ranks and across the Lees-Edwards sheared y
+// boundary, on any processor grid. The whole x extent, not an x halo: LAMMPS assigns atoms to
+// ranks by their fractional (lamda) coordinates in the tilted box, so along a sheared box an
+// atom's x can lie up to half a box length from its rank's x slab of the lattice.
+// MPI, no LAMMPS.
+#pragma once
+
+#include "bloodlb_grid.h"
+#include "coupling.h"
+
+#include <mpi.h>
+#include <vector>
+
+namespace bloodlb {
+
+class HaloField {
+ public:
+  // H halo layers; every rank must have at least H nodes along y and z, and the lattice at
+  // least H along x (checked by the caller, which can say so in its own words: fits()).
+  HaloField(MPI_Comm comm, const Decomposition &dec, int H);
+  static bool fits(const Decomposition &dec, int H);
+
+  int halo() const { return H_; }
+  int n(int d) const { return n_[d]; }    // nodes of the field's interior: Nx, ny, nz
+  double *data() { return u_.data(); }
+  const double *data() const { return u_.data(); }
+  std::size_t size() const { return u_.size(); }
+  // node (i,j,k), i the global x index -H .. Nx+H-1, j and k local -H .. n+H-1: its first component
+  std::size_t at(int i, int j, int k) const
+  {
+    return 3 * ((std::size_t) (i + H_) + NX_ * ((std::size_t) (j + H_) + NY_ * (std::size_t) (k + H_)));
+  }
+  // where the fluid sweep writes the interior velocities (Lattice::stream_collide)
+  VelocityOut interior_output(double scale);
+
+  // Halo fill from the nodes this rank owns: x (the other x ranks' parts of the rows), then y
+  // (across the sheared boundary the image is offset by `offset` lattice spacings, linear in x,
+  // and its x component jumps by -jump below and +jump above), then z, then the wrapped x
+  // columns; corners and edges come out right.
+  void fill(double offset, double jump);
+  // The exact adjoint of fill with jump = 0: every halo entry is added to the interior entries
+  // it would have been filled from, with the same weights, so the total over all ranks is
+  // conserved to round-off. Only the owned nodes are defined afterwards.
+  // A field written by spread() keeps the bounding box of what may be non-zero: reduce moves
+  // and sends only that (a message is a box header and the box's rows), so its cost follows the
+  // particles, not the lattice.
+  void reduce(double offset);
+  // Zero the field: what was written since the last clear (each spread's stencil and each box
+  // the reduce added to, or their bounding box where that is smaller), or all of it the first time.
+  void clear();
+  // Rows of owned nodes that may be non-zero after reduce, as (i0, i1, j, k) runs appended to
+  // `runs` (global x i0 <= i < i1, local j and k); runs may overlap.
+  void owned_runs(std::vector<int> &runs) const;
+
+  // Stencil of a point at node coordinates s (s[0] global, wrapped into [-1/2, Nx-1/2); s[1],
+  // s[2] local); false if it reaches beyond the halo (NaN included).
+  bool stencil(coupling::Kernel k, const double s[3], coupling::AxisStencil &st) const;
+  void interpolate(const coupling::AxisStencil &st, double u[3]) const;
+  void spread(const coupling::AxisStencil &st, const double f[3]);
+
+ private:
+  MPI_Comm comm_;
+  Decomposition dec_;
+  int H_, n_[3];
+  std::size_t NX_, NY_, NZ_;
+  AlignedVector u_;
+  std::vector<double> sbuf_[2], rbuf_[2];
+  std::vector<std::vector<double>> xsend_, xrecv_;
+
+  int blo_[3], bhi_[3];    // bounding box of what spread and reduce wrote (empty: blo_ >= bhi_)
+  std::vector<int> boxes_;    // the boxes themselves, 6 values each (lo, hi)
+  std::size_t box_volume_ = 0;    // their total number of nodes
+  // the boxes to visit: boxes_, or only the bounding box where it has fewer nodes
+  bool use_bounding_box() const;
+  bool all_dirty_ = false;
+  void touch(const int lo[3], const int hi[3]);
+  bool clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const;
+
+  void x_rows();
+  void x_rows_reduce();
+  void face(int d, double offset, double jump);
+  void face_reduce(int d, double offset);
+  void x_wrap();
+  void x_wrap_reduce();
+  void box_ranges(int d, int lo[3], int hi[3], int side, bool halo) const;
+};
+
+}    // namespace bloodlb
