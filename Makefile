@@ -25,6 +25,7 @@ demo: build
 bench: build
 	$(PYTHON) bench/run_fluid.py --lmp $(BUILD_DIR)/lmp --build-dir $(BUILD_DIR)
 	$(PYTHON) bench/run_np.py --lmp $(BUILD_DIR)/lmp --build-dir $(BUILD_DIR)
+	$(PYTHON) bench/run_cells.py --lmp $(BUILD_DIR)/lmp --build-dir $(BUILD_DIR)
 
 stability-map: build
 	$(PYTHON) tools/stability_map.py --lmp $(BUILD_DIR)/lmp --out doc/img/stability_map.png
