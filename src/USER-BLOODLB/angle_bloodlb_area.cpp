@@ -28,7 +28,10 @@ namespace {
 constexpr double RESTART_MAGIC = 4.2432e9;    // ends this style's coefficients in a restart file
 }
 
-AngleBloodlbArea::AngleBloodlbArea(LAMMPS *lmp) : Angle(lmp), kd(nullptr), a0fix(nullptr) {}
+AngleBloodlbArea::AngleBloodlbArea(LAMMPS *lmp) :
+    Angle(lmp), kd(nullptr), a0fix(nullptr), a0_build_(-1)
+{
+}
 
 AngleBloodlbArea::~AngleBloodlbArea()
 {
@@ -96,6 +99,7 @@ void AngleBloodlbArea::init_style()
       error->all(FLERR, "Angle bloodlb/area: angle type {} takes its rest areas from reference "
                         "positions x0, which this atom style lacks: use atom_style "
                         "bloodlb/membrane or give 'A0'", t);
+  a0_build_ = -1;
 }
 
 double AngleBloodlbArea::rest_area(int type, int i1, int i2, int i3) const
@@ -118,12 +122,19 @@ void AngleBloodlbArea::compute(int eflag, int vflag)
   const int nanglelist = neighbor->nanglelist;
   const int nlocal = atom->nlocal;
   const int newton_bond = force->newton_bond;
+  // the angle list changes only when the neighbour lists are rebuilt: rest areas once per list
+  if (a0_build_ != neighbor->ncalls || (int) a0_.size() != nanglelist) {
+    a0_.resize(nanglelist);
+    for (int n = 0; n < nanglelist; n++)
+      a0_[n] = rest_area(anglelist[n][3], anglelist[n][0], anglelist[n][1], anglelist[n][2]);
+    a0_build_ = neighbor->ncalls;
+  }
 
   for (int n = 0; n < nanglelist; n++) {
     const int i1 = anglelist[n][0], i2 = anglelist[n][1], i3 = anglelist[n][2];
     const int type = anglelist[n][3];
     double f1[3], f2[3], f3[3];
-    const double A0 = rest_area(type, i1, i2, i3);
+    const double A0 = a0_[n];
     const double eangle = mb::local_area(kd[type], A0, x[i1], x[i2], x[i3], f1, f2, f3);
 
     if (newton_bond || i1 < nlocal)

@@ -14,6 +14,8 @@ AngleStyle(bloodlb/area,AngleBloodlbArea);
 
 #include "angle.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class AngleBloodlbArea : public Angle {
@@ -32,6 +34,9 @@ class AngleBloodlbArea : public Angle {
 
  protected:
   double *kd, *a0fix;    // a0fix = 0: rest area from the reference positions x0
+  // each angle-list entry's rest area, rebuilt with the list (and at every init)
+  std::vector<double> a0_;
+  bigint a0_build_;    // neighbor->ncalls of the list a0_ was made for
 
   void allocate();
   double rest_area(int type, int i1, int i2, int i3) const;

@@ -31,7 +31,7 @@ constexpr double RESTART_MAGIC = 4.2431e9;    // ends this style's coefficients 
 
 BondWlcPow::BondWlcPow(LAMMPS *lmp) :
     Bond(lmp), mu0(nullptr), kbt(nullptr), xratio(nullptr), mexp(nullptr), l0fix(nullptr),
-    stale_(true)
+    stale_(true), bonds_build_(-1)
 {
 }
 
@@ -198,10 +198,26 @@ void BondWlcPow::check_range(const mb::WlcPow &b, double r, int i, int j, int ty
              atom->tag[i], atom->tag[j], type, r, b.l_max, update->ntimestep, why);
 }
 
+// The bond list changes only when the neighbour lists are rebuilt: the per-bond parameters
+// (a square root of the x0 and a power each) are made once per list, not once per step.
+void BondWlcPow::cache_bonds()
+{
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  bonds_.resize(nbondlist);
+  for (int n = 0; n < nbondlist; n++)
+    bonds_[n] = bond_of(bondlist[n][2], bondlist[n][0], bondlist[n][1]);
+  bonds_build_ = neighbor->ncalls;
+}
+
 void BondWlcPow::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  if (stale_) update_mapping();
+  if (stale_) {
+    update_mapping();
+    bonds_build_ = -1;
+  }
+  if (bonds_build_ != neighbor->ncalls || (int) bonds_.size() != neighbor->nbondlist) cache_bonds();
 
   double **x = atom->x;
   double **f = atom->f;
@@ -217,8 +233,8 @@ void BondWlcPow::compute(int eflag, int vflag)
     const double dely = x[i1][1] - x[i2][1];
     const double delz = x[i1][2] - x[i2][2];
     const double r = std::sqrt(delx * delx + dely * dely + delz * delz);
-    const mb::WlcPow b = bond_of(type, i1, i2);
-    check_range(b, r, i1, i2, type);
+    const mb::WlcPow &b = bonds_[n];
+    if (!mb::wlc_pow_in_range(b, r)) check_range(b, r, i1, i2, type);
 
     const double fbond = mb::wlc_pow_force(b, r) / r;
     if (eflag) ebond = mb::wlc_pow_energy(b, r);

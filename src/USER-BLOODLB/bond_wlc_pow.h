@@ -43,11 +43,15 @@ class BondWlcPow : public Bond {
   double *mu0, *kbt, *xratio, *mexp, *l0fix;    // l0fix = 0: rest length from x0
   std::vector<bloodlb::membrane::MembraneParams> params_;
   bool stale_;    // per-type mean rest lengths (and so the mapping) to be recomputed
+  // each bond-list entry's parameters (its own rest length from x0), rebuilt with the list
+  std::vector<bloodlb::membrane::WlcPow> bonds_;
+  bigint bonds_build_;    // neighbor->ncalls of the list bonds_ was made for
 
   void allocate();
   void update_mapping();
   double rest_length(int type, int i, int j) const;
   bloodlb::membrane::WlcPow bond_of(int type, int i, int j) const;
+  void cache_bonds();
   void check_range(const bloodlb::membrane::WlcPow &, double r, int i, int j, int type);
 };
 

@@ -32,7 +32,7 @@ constexpr double RESTART_MAGIC = 4.2433e9;    // ends this style's coefficients 
 }
 
 DihedralBloodlbBending::DihedralBloodlbBending(LAMMPS *lmp) :
-    Dihedral(lmp), kc(nullptr), kb(nullptr), theta0fix(nullptr), theta0set(nullptr)
+    Dihedral(lmp), kc(nullptr), kb(nullptr), theta0fix(nullptr), theta0set(nullptr), cs0_build_(-1)
 {
   writedata = 1;
 }
@@ -171,6 +171,7 @@ void DihedralBloodlbBending::init_style()
       error->all(FLERR, "Dihedral bloodlb/bending: dihedral type {} takes its rest angles from "
                         "reference positions x0, which this atom style lacks: use atom_style "
                         "bloodlb/membrane or give 'theta0'", t);
+  cs0_build_ = -1;
 }
 
 void DihedralBloodlbBending::compute(int eflag, int vflag)
@@ -185,15 +186,28 @@ void DihedralBloodlbBending::compute(int eflag, int vflag)
   const int nlocal = atom->nlocal;
   const int newton_bond = force->newton_bond;
 
+  // the dihedral list changes only when the neighbour lists are rebuilt: cos and sin of the
+  // rest angles once per list, and no transcendental call per dihedral and step
+  if (cs0_build_ != neighbor->ncalls || (int) cs0_.size() != 2 * ndihedrallist) {
+    cs0_.resize(2 * ndihedrallist);
+    for (int n = 0; n < ndihedrallist; n++) {
+      const int *q = dihedrallist[n];
+      if (theta0set[q[4]] != REFERENCE) {
+        cs0_[2 * n] = std::cos(theta0fix[q[4]]);
+        cs0_[2 * n + 1] = std::sin(theta0fix[q[4]]);
+      } else
+        mb::dihedral_cos_sin(x0[q[0]], x0[q[1]], x0[q[2]], x0[q[3]], cs0_[2 * n], cs0_[2 * n + 1]);
+    }
+    cs0_build_ = neighbor->ncalls;
+  }
+
   for (int n = 0; n < ndihedrallist; n++) {
     const int i1 = dihedrallist[n][0], i2 = dihedrallist[n][1];
     const int i3 = dihedrallist[n][2], i4 = dihedrallist[n][3];
     const int type = dihedrallist[n][4];
-    const double th0 = theta0set[type] != REFERENCE ? theta0fix[type]
-                                                    : mb::dihedral_theta(x0[i1], x0[i2], x0[i3], x0[i4]);
     double f1[3], f2[3], f3[3], f4[3];
-    const double edihedral =
-        mb::bending(kb[type], th0, x[i1], x[i2], x[i3], x[i4], f1, f2, f3, f4);
+    const double edihedral = mb::bending_cs(kb[type], cs0_[2 * n], cs0_[2 * n + 1], x[i1], x[i2],
+                                            x[i3], x[i4], f1, f2, f3, f4);
 
     if (newton_bond || i1 < nlocal)
       for (int d = 0; d < 3; d++) f[i1][d] += f1[d];

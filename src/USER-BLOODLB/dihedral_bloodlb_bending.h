@@ -15,6 +15,8 @@ DihedralStyle(bloodlb/bending,DihedralBloodlbBending);
 
 #include "dihedral.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class DihedralBloodlbBending : public Dihedral {
@@ -34,6 +36,9 @@ class DihedralBloodlbBending : public Dihedral {
   int *theta0set;    // REFERENCE: each edge's rest angle from x0; GIVEN: theta0fix;
                      // SPHERE: Fedosov's uniform angle for the cells' vertex count (init_style)
   enum { REFERENCE = 0, GIVEN = 1, SPHERE = 2 };
+  // cos and sin of each dihedral-list entry's theta0, rebuilt with the list (and at every init)
+  std::vector<double> cs0_;
+  bigint cs0_build_;    // neighbor->ncalls of the list cs0_ was made for
 
   void allocate();
   int cell_vertices(int type);

@@ -17,6 +17,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "neighbor.h"
 #include "update.h"
 
 #include "bloodlb_args.h"
@@ -33,7 +34,7 @@ namespace mb = bloodlb::membrane;
 
 FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), ka_(0.0), kv_(0.0), ncell_(0), ref_stale_(true), energy_(0.0),
-    fcell_(nullptr), nmax_(0)
+    fcell_(nullptr), nmax_(0), tris_build_(-1)
 {
   if (narg < 5)
     error->all(FLERR, "Illegal fix bloodlb/cell command: expected 'fix ID group bloodlb/cell "
@@ -134,6 +135,7 @@ void FixBloodlbCell::gather_triangles()
       tris_.push_back({a, i, c, (int) atom->molecule[i]});
     }
   }
+  tris_build_ = neighbor->ncalls;
 }
 
 // per-cell centroid of the group's owned atoms, of x (unwrapped) or of x0
@@ -205,15 +207,22 @@ void FixBloodlbCell::compute_references()
 void FixBloodlbCell::post_force(int vflag)
 {
   v_init(vflag);
-  if (ref_stale_ || find_ncell() != ncell_) compute_references();
-  else gather_triangles();
+  // local indices, and so the triangles and their closest images, change only when the
+  // neighbour lists are rebuilt (atoms are added or migrate only then)
+  if (ref_stale_) compute_references();
+  else if (tris_build_ != neighbor->ncalls) {
+    if (find_ncell() != ncell_) compute_references();
+    else gather_triangles();
+  }
 
   // (2) centroids, then totals
   std::vector<double> c;
   centroids(atom->x, true, c);
   std::vector<double> loc(2 * (ncell_ + 1), 0.0), tot(2 * (ncell_ + 1), 0.0);
-  for (const Tri &t : tris_) {
-    double p[3][3];
+  pos_.resize(9 * tris_.size());
+  for (std::size_t k = 0; k < tris_.size(); k++) {
+    const Tri &t = tris_[k];
+    double(*p)[3] = reinterpret_cast<double(*)[3]>(&pos_[9 * k]);
     triangle_positions(t, atom->x, true, &c[4 * t.cell], p);
     loc[2 * t.cell] += mb::triangle_area(p[0], p[1], p[2]);
     loc[2 * t.cell + 1] += mb::triangle_volume(p[0], p[1], p[2]);
@@ -259,9 +268,10 @@ void FixBloodlbCell::post_force(int vflag)
     memory->create(fcell_, nmax_, 3, "bloodlb/cell:fcell");
   }
   for (int i = 0; i < nall; i++) fcell_[i][0] = fcell_[i][1] = fcell_[i][2] = 0.0;
-  for (const Tri &t : tris_) {
-    double p[3][3], fv[3][3];
-    triangle_positions(t, atom->x, true, &c[4 * t.cell], p);
+  for (std::size_t k = 0; k < tris_.size(); k++) {
+    const Tri &t = tris_[k];
+    const double(*p)[3] = reinterpret_cast<const double(*)[3]>(&pos_[9 * k]);
+    double fv[3][3];
     mb::area_volume_forces(coeff[t.cell], p[0], p[1], p[2], fv[0], fv[1], fv[2]);
     const int v[3] = {t.a, t.b, t.c};
     for (int n = 0; n < 3; n++)

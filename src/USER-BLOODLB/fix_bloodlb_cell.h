@@ -50,6 +50,8 @@ class FixBloodlbCell : public Fix {
     int cell;
   };
   std::vector<Tri> tris_;
+  bigint tris_build_;          // neighbor->ncalls of the atom indices tris_ holds
+  std::vector<double> pos_;    // per triangle its 3 vertices relative to the centroid, this step
 
   int find_ncell();
   void gather_triangles();

@@ -275,6 +275,61 @@ TEST(Bending, FiniteDifference)
   EXPECT_LT(worst, 1e-6);
 }
 
+// The style's algebraic form (cos and sin of theta from the normals, of theta0 given) against
+// the transcendental one: energy k_b (1 - cos(theta - theta0)) from atan2, forces -k_b
+// sin(theta - theta0) grad theta, for angles all round the circle. (Near-degenerate wings are
+// left out: their normals cancel, and the two forms then differ by the rounding of the cross
+// products, which FMA contraction makes differ between inlined copies.)
+TEST(Bending, AlgebraicFormMatchesAtan2)
+{
+  std::mt19937 g(11);
+  std::uniform_real_distribution<double> T0(-PI, PI);
+  double werr = 0.0, ferr = 0.0, cerr = 0.0;
+  for (int s = 0; s < 500; ++s) {
+    const Vec x = random_dihedral(g);
+    const double kb = 1.7, th0 = T0(g);
+    const double th = dihedral_theta(&x[0], &x[3], &x[6], &x[9]);
+    double c, sn;
+    dihedral_cos_sin(&x[0], &x[3], &x[6], &x[9], c, sn);
+    cerr = std::max({cerr, std::fabs(c - std::cos(th)), std::fabs(sn - std::sin(th))});
+    Vec gr(12), f(12);
+    dihedral_theta_gradient(&x[0], &x[3], &x[6], &x[9], &gr[0], &gr[3], &gr[6], &gr[9]);
+    const double E = bending_cs(kb, std::cos(th0), std::sin(th0), &x[0], &x[3], &x[6], &x[9],
+                                &f[0], &f[3], &f[6], &f[9]);
+    werr = std::max(werr, std::fabs(E - kb * (1.0 - std::cos(th - th0))) / kb);
+
+    double fmax = 0.0, e = 0.0;
+    for (int k = 0; k < 12; ++k) {
+      const double want = -kb * std::sin(th - th0) * gr[k];
+      fmax = std::max(fmax, std::fabs(want));
+      e = std::max(e, std::fabs(f[k] - want));
+    }
+    if (fmax > 0.0) ferr = std::max(ferr, e / fmax);
+  }
+  report("bending_cs vs atan2 form: energy (rel k_b)", werr);
+  report("bending_cs vs atan2 form: forces (rel max)", ferr);
+  EXPECT_LT(cerr, 1e-14);
+  EXPECT_LT(werr, 1e-14);
+  EXPECT_LT(ferr, 1e-12);
+  // degenerate pair (coincident wing and edge vertex): theta 0 as atan2(0, 0), zero force
+  const double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, q[3] = {0.5, 1, 0};
+  double c, sn, f[12];
+  dihedral_cos_sin(q, a, b, a, c, sn);
+  EXPECT_EQ(c, 1.0);
+  EXPECT_EQ(sn, 0.0);
+  const double E = bending_cs(2.0, std::cos(0.4), std::sin(0.4), q, a, b, a, f, f + 3, f + 6, f + 9);
+  EXPECT_NEAR(E, 2.0 * (1.0 - std::cos(0.4)), 1e-15);
+  for (double v : f) EXPECT_EQ(v, 0.0);
+}
+
+// power(l, m) is l^m: exact products for the integer exponents, pow otherwise
+TEST(Bond, PowerMatchesPow)
+{
+  for (double m : {1.0, 2.0, 3.0, 4.0, 2.5, 6.0, 1.5})
+    for (double l : {0.013, 0.4, 1.0, 2.7, 31.0})
+      EXPECT_NEAR(power(l, m), std::pow(l, m), 4e-16 * std::pow(l, m)) << "l " << l << " m " << m;
+}
+
 TEST(Bending, SignConventionAndIupac)
 {
   // theta = phi_IUPAC - pi (wrapped): cross-check against an independent formula

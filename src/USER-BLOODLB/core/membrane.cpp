@@ -27,26 +27,36 @@ inline double wlc_shear_shape(double x)
 }    // namespace
 
 // ---------------------------------------------------------------------------------------------
+double power(double l, double m)
+{
+  // the usual exponents (Fedosov's m = 2) by multiplication: pow is the bond's costliest call
+  if (m == 2.0) return l * l;
+  if (m == 1.0) return l;
+  if (m == 3.0) return l * l * l;
+  if (m == 4.0) return (l * l) * (l * l);
+  return std::pow(l, m);
+}
+
 double wlc_pow_energy(const WlcPow &b, double l)
 {
   const double x = l / b.l_max;
   const double uw = b.kBT * b.l_max / (4.0 * b.p) * x * x * (3.0 - 2.0 * x) / (1.0 - x);
   const double up = (b.m == 1.0) ? -b.k_p * std::log(l)
-                                 : b.k_p / ((b.m - 1.0) * std::pow(l, b.m - 1.0));
+                                 : b.k_p / ((b.m - 1.0) * power(l, b.m - 1.0));
   return uw + up;
 }
 
 double wlc_pow_force(const WlcPow &b, double l)
 {
   const double x = l / b.l_max;
-  return -(b.kBT / b.p) * wlc_shape(x) + b.k_p / std::pow(l, b.m);
+  return -(b.kBT / b.p) * wlc_shape(x) + b.k_p / power(l, b.m);
 }
 
 double wlc_pow_stiffness(const WlcPow &b, double l)
 {
   const double y = 1.0 - l / b.l_max;
   return b.kBT / (b.p * b.l_max) * (0.5 / (y * y * y) + 1.0) +
-      b.m * b.k_p / std::pow(l, b.m + 1.0);
+      b.m * b.k_p / power(l, b.m + 1.0);
 }
 
 double wlc_pow_bond(const WlcPow &b, const double xi[3], const double xj[3], double fi[3],
@@ -164,9 +174,11 @@ void area_volume_forces(const AreaVolumeCoeff &c, const double x1[3], const doub
 // ---------------------------------------------------------------------------------------------
 namespace {
 // outward normals (unnormalised, |n| = twice the area) of (i,j,k) and (k,j,l), the shared edge
-// e = xk - xj; theta from atan2 so it is accurate at any angle, not only near 0 or pi.
-inline double dihedral_setup(const double xi[3], const double xj[3], const double xk[3],
-                             const double xl[3], double nA[3], double nB[3], double e[3])
+// e = xk - xj, and C = cos(theta) |nA||nB|, S = sin(theta) |nA||nB| (both normals are
+// perpendicular to e, so nA x nB is along e and C^2 + S^2 = |nA|^2 |nB|^2)
+inline void dihedral_setup(const double xi[3], const double xj[3], const double xk[3],
+                           const double xl[3], double nA[3], double nB[3], double e[3],
+                           double &C, double &S)
 {
   double a[3], b[3];
   sub(xj, xi, a);
@@ -179,27 +191,19 @@ inline double dihedral_setup(const double xi[3], const double xj[3], const doubl
   double c[3];
   cross(nA, nB, c);
   const double L = std::sqrt(dot(e, e));
-  return std::atan2(dot(c, e) / L, dot(nA, nB));
-}
-}    // namespace
-
-double dihedral_theta(const double xi[3], const double xj[3], const double xk[3],
-                      const double xl[3])
-{
-  double nA[3], nB[3], e[3];
-  return dihedral_setup(xi, xj, xk, xl, nA, nB, e);
+  C = dot(nA, nB);
+  S = dot(c, e) / L;
 }
 
-double dihedral_theta_gradient(const double xi[3], const double xj[3], const double xk[3],
-                               const double xl[3], double gi[3], double gj[3], double gk[3],
-                               double gl[3])
+// d theta / dx of the four vertices from the setup's normals and edge; zero if degenerate
+inline void theta_gradient(const double xi[3], const double xj[3], const double xl[3],
+                           const double nA[3], const double nB[3], const double e[3],
+                           double gi[3], double gj[3], double gk[3], double gl[3])
 {
-  double nA[3], nB[3], e[3];
-  const double theta = dihedral_setup(xi, xj, xk, xl, nA, nB, e);
   const double nA2 = dot(nA, nA), nB2 = dot(nB, nB), L2 = dot(e, e);
   if (nA2 == 0.0 || nB2 == 0.0 || L2 == 0.0) {
     for (int d = 0; d < 3; ++d) gi[d] = gj[d] = gk[d] = gl[d] = 0.0;
-    return theta;
+    return;
   }
   const double L = std::sqrt(L2);
   // The wing vertices only tilt their own triangle about the edge: |d theta| = 1/height.
@@ -216,28 +220,75 @@ double dihedral_theta_gradient(const double xi[3], const double xj[3], const dou
     gj[d] = -(1.0 - ti) * gi[d] - (1.0 - tl) * gl[d];
     gk[d] = -ti * gi[d] - tl * gl[d];
   }
-  return theta;
+}
+}    // namespace
+
+double dihedral_theta(const double xi[3], const double xj[3], const double xk[3],
+                      const double xl[3])
+{
+  // atan2 so theta is accurate at any angle, not only near 0 or pi
+  double nA[3], nB[3], e[3], C, S;
+  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
+  return std::atan2(S, C);
+}
+
+void dihedral_cos_sin(const double xi[3], const double xj[3], const double xk[3],
+                      const double xl[3], double &c, double &s)
+{
+  double nA[3], nB[3], e[3], C, S;
+  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
+  const double r = std::sqrt(C * C + S * S);
+  if (r > 0.0) {
+    c = C / r;
+    s = S / r;
+  } else {    // degenerate: theta = atan2(0, 0) = 0, as dihedral_theta
+    c = 1.0;
+    s = 0.0;
+  }
+}
+
+double dihedral_theta_gradient(const double xi[3], const double xj[3], const double xk[3],
+                               const double xl[3], double gi[3], double gj[3], double gk[3],
+                               double gl[3])
+{
+  double nA[3], nB[3], e[3], C, S;
+  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
+  theta_gradient(xi, xj, xl, nA, nB, e, gi, gj, gk, gl);
+  return std::atan2(S, C);
+}
+
+double bending_cs(double k_b, double cos0, double sin0, const double xi[3], const double xj[3],
+                  const double xk[3], const double xl[3], double fi[3], double fj[3],
+                  double fk[3], double fl[3])
+{
+  double nA[3], nB[3], e[3], C, S;
+  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
+  theta_gradient(xi, xj, xl, nA, nB, e, fi, fj, fk, fl);
+  // cos and sin of theta - theta0 from those of theta and theta0: no atan2, sin or cos
+  const double r = std::sqrt(C * C + S * S);
+  const double c = r > 0.0 ? C / r : 1.0, s = r > 0.0 ? S / r : 0.0;
+  const double sin_d = s * cos0 - c * sin0, cos_d = c * cos0 + s * sin0;
+  const double f = -k_b * sin_d;
+  for (int d = 0; d < 3; ++d) {
+    fi[d] *= f;
+    fj[d] *= f;
+    fk[d] *= f;
+    fl[d] *= f;
+  }
+  return k_b * (1.0 - cos_d);
 }
 
 double bending(double k_b, double theta0, const double xi[3], const double xj[3],
                const double xk[3], const double xl[3], double fi[3], double fj[3],
                double fk[3], double fl[3])
 {
-  const double theta = dihedral_theta_gradient(xi, xj, xk, xl, fi, fj, fk, fl);
-  const double s = -k_b * std::sin(theta - theta0);
-  for (int d = 0; d < 3; ++d) {
-    fi[d] *= s;
-    fj[d] *= s;
-    fk[d] *= s;
-    fl[d] *= s;
-  }
-  return k_b * (1.0 - std::cos(theta - theta0));
+  return bending_cs(k_b, std::cos(theta0), std::sin(theta0), xi, xj, xk, xl, fi, fj, fk, fl);
 }
 
 // ---------------------------------------------------------------------------------------------
 double zero_force_kp(double kBT, double p, double l0, double x0, double m)
 {
-  return kBT / p * std::pow(l0, m) * wlc_shape(x0);
+  return kBT / p * power(l0, m) * wlc_shape(x0);
 }
 
 double shear_modulus(const WlcPow &b, double l0)
@@ -245,7 +296,7 @@ double shear_modulus(const WlcPow &b, double l0)
   const double x0 = l0 / b.l_max;
   const double s3 = std::sqrt(3.0);
   return s3 * b.kBT / (4.0 * b.p * b.l_max * x0) * wlc_shear_shape(x0) +
-      s3 * b.k_p * (b.m + 1.0) / (4.0 * std::pow(l0, b.m + 1.0));
+      s3 * b.k_p * (b.m + 1.0) / (4.0 * power(l0, b.m + 1.0));
 }
 
 double mean_edge_length(double area, int nv)

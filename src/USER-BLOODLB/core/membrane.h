@@ -33,6 +33,8 @@ struct WlcPow {
 };
 
 inline bool wlc_pow_in_range(const WlcPow &b, double l) { return l > 0.0 && l < b.l_max; }
+// l^m, by multiplication for m = 1, 2, 3, 4
+double power(double l, double m);
 double wlc_pow_energy(const WlcPow &b, double l);
 // -dU/dl: positive pushes the two ends apart
 double wlc_pow_force(const WlcPow &b, double l);
@@ -99,6 +101,14 @@ double dihedral_theta_gradient(const double xi[3], const double xj[3], const dou
 double bending(double k_b, double theta0, const double xi[3], const double xj[3],
                const double xk[3], const double xl[3], double fi[3], double fj[3],
                double fk[3], double fl[3]);
+// The same energy and forces from cos(theta0) and sin(theta0), with theta's cosine and sine
+// taken from the normals (no transcendental call): what the style evaluates per dihedral.
+double bending_cs(double k_b, double cos0, double sin0, const double xi[3], const double xj[3],
+                  const double xk[3], const double xl[3], double fi[3], double fj[3],
+                  double fk[3], double fl[3]);
+// cos(theta), sin(theta) of a dihedral (1, 0 if degenerate, where dihedral_theta gives 0)
+void dihedral_cos_sin(const double xi[3], const double xj[3], const double xk[3],
+                      const double xl[3], double &c, double &s);
 
 // ---------------------------------------------------------------------------------------------
 // Parameters from physical inputs (Fedosov 2010). Units-agnostic.
