@@ -25,7 +25,8 @@
 using namespace LAMMPS_NS;
 
 BloodlbSurface::BloodlbSurface(LAMMPS *lmp, const std::string &who, const std::string &cutname) :
-    Pointers(lmp), fm(nullptr), lmax(0.0), who_(who), cutname_(cutname), mgroupbit_(0), nmax_(0), stamp_(0)
+    Pointers(lmp), ledge(0.0), fm(nullptr), lmax(0.0), who_(who), cutname_(cutname), mgroupbit_(0), nmax_(0),
+    own_build_(-1), stamp_(0)
 {
 }
 
@@ -137,28 +138,41 @@ void BloodlbSurface::check_edges()
 {
   double **x = atom->x;
   const tagint *tag = atom->tag;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & mgroupbit_)) continue;
-    for (int m = 0; m < atom->num_angle[i]; ++m) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      const tagint ta[2] = {atom->angle_atom1[i][m], atom->angle_atom3[i][m]};
-      int v[3] = {-1, i, -1};
-      for (int k = 0; k < 2; ++k) {
-        const int j = atom->map(ta[k]);
-        if (j < 0)
-          error->one(FLERR, "{}: atom {} of a triangle of atom {} is missing on this rank at step {} (increase "
-                            "comm_modify cutoff)", who_, ta[k], tag[i], update->ntimestep);
-        v[2 * k] = domain->closest_image(i, j);
-      }
-      for (int e = 0; e < 3; ++e) {
-        const double l = bloodlb::vec3::distance(x[v[e]], x[v[(e + 1) % 3]]);
-        if (l > lmax)
-          error->one(FLERR, "{}: a triangle edge of atom {} is {:.6g} long at step {}, more than lmax = {:.6g}, so "
-                            "contacts near it could be missed: give a larger 'lmax'", who_, tag[i], l,
-                     update->ntimestep, lmax);
+  // local indices change only when the neighbour lists are rebuilt: look the triangles' atoms
+  // and their closest images up once per build
+  if (own_build_ != neighbor->ncalls) {
+    own_.clear();
+    for (int i = 0; i < atom->nlocal; ++i) {
+      if (!(atom->mask[i] & mgroupbit_)) continue;
+      for (int m = 0; m < atom->num_angle[i]; ++m) {
+        if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
+        const tagint ta[2] = {atom->angle_atom1[i][m], atom->angle_atom3[i][m]};
+        int v[3] = {-1, i, -1};
+        for (int k = 0; k < 2; ++k) {
+          const int j = atom->map(ta[k]);
+          if (j < 0)
+            error->one(FLERR, "{}: atom {} of a triangle of atom {} is missing on this rank at step {} (increase "
+                              "comm_modify cutoff)", who_, ta[k], tag[i], update->ntimestep);
+          v[2 * k] = domain->closest_image(i, j);
+        }
+        own_.insert(own_.end(), v, v + 3);
       }
     }
+    own_build_ = neighbor->ncalls;
   }
+  double lmine = 0.0;
+  for (std::size_t t = 0; t < own_.size(); t += 3) {
+    const int *v = &own_[t];
+    for (int e = 0; e < 3; ++e) {
+      const double l = bloodlb::vec3::distance(x[v[e]], x[v[(e + 1) % 3]]);
+      lmine = std::max(lmine, l);
+      if (l > lmax)
+        error->one(FLERR, "{}: a triangle edge of atom {} is {:.6g} long at step {}, more than lmax = {:.6g}, so "
+                          "contacts near it could be missed: give a larger 'lmax'", who_, tag[v[1]], l,
+                   update->ntimestep, lmax);
+    }
+  }
+  MPI_Allreduce(&lmine, &ledge, 1, MPI_DOUBLE, MPI_MAX, world);
 }
 
 // A triangle within rc - lmax of the point has all three vertices within rc, and the neighbour

@@ -26,8 +26,10 @@ class BloodlbSurface : protected Pointers {
   void build(int mgroupbit, const std::string &mgroup_id, double lmax_user);
   // the neighbour cutoff cut = cutoff + lmax + skin against the ghost cutoff and the box width
   void check_cutoff(double cut);
-  // the search assumes no edge is longer than lmax: check the triangles of owned atoms
+  // the search assumes no edge is longer than lmax: check the triangles of owned atoms, and
+  // set ledge, the longest edge of any triangle now (over all ranks)
   void check_edges();
+  double ledge;
 
   // The triangles whose three vertices are within rc of x[i] among the neighbours jlist of i
   // (one image per atom: the one closest to i), sorted by index; vloc(t, k) is the local index of
@@ -57,6 +59,8 @@ class BloodlbSurface : protected Pointers {
   std::string who_, cutname_;
   int mgroupbit_, nmax_;
   std::vector<int> vstamp_, vloc_, tstamp_, tcount_, cand_, ctri_;    // stamped, never cleared
+  std::vector<int> own_;    // the owned triangles' local indices (closest images), 3 each
+  bigint own_build_;        // neighbor->ncalls own_ was made for
   int stamp_;
 };
 

@@ -157,7 +157,8 @@ void FixBloodlbContact::compute(int vflag)
   double **x = atom->x;
   const int *mask = atom->mask;
   const tagint *tag = atom->tag, *molecule = atom->molecule;
-  const double rc = rc_ + surf_->lmax;
+  // a triangle within rc_ of a vertex has its corners within rc_ + its longest edge
+  const double rc = rc_ + surf_->ledge;
   ms::Contact pot;
   pot.eps = eps_;
   pot.delta = delta_;
