@@ -118,10 +118,11 @@ void triangle_volume_gradient(const double x1[3], const double x2[3], const doub
   cross(x2, x3, g1);
   cross(x3, x1, g2);
   cross(x1, x2, g3);
+  constexpr double sixth = 1.0 / 6.0;    // nine divisions were most of this function's cost
   for (int d = 0; d < 3; ++d) {
-    g1[d] /= 6.0;
-    g2[d] /= 6.0;
-    g3[d] /= 6.0;
+    g1[d] *= sixth;
+    g2[d] *= sixth;
+    g3[d] *= sixth;
   }
 }
 
