@@ -35,6 +35,16 @@ BloodlbSurface::~BloodlbSurface()
   memory->destroy(fm);
 }
 
+bool BloodlbSurface::triangle_images(Atom *atom, Domain *domain, int i, tagint a, tagint c, int v[3])
+{
+  const int ja = atom->map(a), jc = atom->map(c);
+  if (ja < 0 || jc < 0) return false;
+  v[0] = domain->closest_image(i, ja);
+  v[1] = i;
+  v[2] = domain->closest_image(i, jc);
+  return true;
+}
+
 // every rank gathers the triangles whose middle atom it owns, by atom IDs, and all ranks sort
 // the union so that triangle indices (and with them the order of every sum) do not depend on
 // the processor grid
@@ -46,12 +56,7 @@ void BloodlbSurface::build(int mgroupbit, const std::string &mgroup_id, double l
   std::vector<tagint> mine;
   for (int i = 0; i < nlocal; ++i) {
     if (!(atom->mask[i] & mgroupbit_)) continue;
-    for (int m = 0; m < atom->num_angle[i]; ++m) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      mine.push_back(atom->angle_atom1[i][m]);
-      mine.push_back(tag[i]);
-      mine.push_back(atom->angle_atom3[i][m]);
-    }
+    owned_triangles(atom, i, [&](tagint a, tagint c) { mine.insert(mine.end(), {a, tag[i], c}); });
   }
   int n = (int) mine.size();
   std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
@@ -144,19 +149,13 @@ void BloodlbSurface::check_edges()
     own_.clear();
     for (int i = 0; i < atom->nlocal; ++i) {
       if (!(atom->mask[i] & mgroupbit_)) continue;
-      for (int m = 0; m < atom->num_angle[i]; ++m) {
-        if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-        const tagint ta[2] = {atom->angle_atom1[i][m], atom->angle_atom3[i][m]};
-        int v[3] = {-1, i, -1};
-        for (int k = 0; k < 2; ++k) {
-          const int j = atom->map(ta[k]);
-          if (j < 0)
-            error->one(FLERR, "{}: atom {} of a triangle of atom {} is missing on this rank at step {} (increase "
-                              "comm_modify cutoff)", who_, ta[k], tag[i], update->ntimestep);
-          v[2 * k] = domain->closest_image(i, j);
-        }
+      owned_triangles(atom, i, [&](tagint a, tagint c) {
+        int v[3];
+        if (!triangle_images(atom, domain, i, a, c, v))
+          error->one(FLERR, "{}: atom {} of a triangle of atom {} is missing on this rank at step {} (increase "
+                            "comm_modify cutoff)", who_, atom->map(a) < 0 ? a : c, tag[i], update->ntimestep);
         own_.insert(own_.end(), v, v + 3);
-      }
+      });
     }
     own_build_ = neighbor->ncalls;
   }

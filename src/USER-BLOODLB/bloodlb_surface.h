@@ -8,6 +8,7 @@
 #ifndef LMP_BLOODLB_SURFACE_H
 #define LMP_BLOODLB_SURFACE_H
 
+#include "atom.h"
 #include "pointers.h"
 
 #include <string>
@@ -17,6 +18,20 @@ namespace LAMMPS_NS {
 
 class BloodlbSurface : protected Pointers {
  public:
+  // The one owned-triangle loop of the package: the triangles of local atom i are its angles
+  // (a, i, c) with i in the middle and a positive type. Each is stored with its middle atom,
+  // whatever newton_bond, so exactly one rank owns it. f(tag of a, tag of c).
+  template <class F> static void owned_triangles(const Atom *atom, int i, F &&f)
+  {
+    const tagint ti = atom->tag[i];
+    for (int m = 0; m < atom->num_angle[i]; ++m)
+      if (atom->angle_atom2[i][m] == ti && atom->angle_type[i][m] > 0)
+        f(atom->angle_atom1[i][m], atom->angle_atom3[i][m]);
+  }
+  // local indices v of the triangle (a, i, c), a and c at their images closest to i; false if
+  // either is not on this rank
+  static bool triangle_images(Atom *atom, class Domain *domain, int i, tagint a, tagint c, int v[3]);
+
   // who: the fix's name for its messages ("Fix bloodlb/morse"); cutname: the name of its cutoff
   BloodlbSurface(class LAMMPS *, const std::string &who, const std::string &cutname);
   ~BloodlbSurface() override;

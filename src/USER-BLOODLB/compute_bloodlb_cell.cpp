@@ -23,6 +23,7 @@
 #include "update.h"
 
 #include "bloodlb_args.h"
+#include "bloodlb_surface.h"
 
 #include <algorithm>
 #include <cmath>
@@ -194,16 +195,13 @@ void ComputeBloodlbCell::compute_array()
     const double u[3] = {vu_[3 * i] - c[4], vu_[3 * i + 1] - c[5], vu_[3 * i + 2] - c[6]};
     cs::Moments &mo = mom_loc_[k];
     mo.add_vertex(rmass ? rmass[i] : mass[type[i]], r, u);
-    for (int m = 0; m < atom->num_angle[i]; m++) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      int a = atom->map(atom->angle_atom1[i][m]);
-      int b = atom->map(atom->angle_atom3[i][m]);
-      if (a < 0 || b < 0) {
+    BloodlbSurface::owned_triangles(atom, i, [&](tagint ta, tagint tb) {
+      int v[3];
+      if (!BloodlbSurface::triangle_images(atom, domain, i, ta, tb, v)) {
         if (!missing++) miss = tag[i];
-        continue;
+        return;
       }
-      a = domain->closest_image(i, a);
-      b = domain->closest_image(i, b);
+      const int a = v[0], b = v[2];
       double p[3][3], da = 0.0, db = 0.0;
       for (int d = 0; d < 3; d++) {
         p[0][d] = r[d] + (xg_[3 * a + d] - xg_[3 * i + d]);
@@ -215,10 +213,10 @@ void ComputeBloodlbCell::compute_array()
       // another image of the vertex, not its own
       if (da > cut2 || db > cut2) {
         if (!missing++) miss = tag[i];
-        continue;
+        return;
       }
       mo.add_triangle(p[0], p[1], p[2]);
-    }
+    });
   }
   int missing_all = 0;
   MPI_Allreduce(&missing, &missing_all, 1, MPI_INT, MPI_SUM, world);

@@ -16,6 +16,7 @@
 #include "update.h"
 
 #include "bloodlb_args.h"
+#include "bloodlb_surface.h"
 #include "compute_bloodlb_cell.h"
 
 #include <algorithm>
@@ -108,12 +109,7 @@ void DumpBloodlbVtp::write()
     const double row[PT] = {(double) tag[i], (double) atom->molecule[i], xu[0], xu[1], xu[2],
                             vu[0], vu[1], vu[2], atom->f[i][0], atom->f[i][1], atom->f[i][2]};
     mine.insert(mine.end(), row, row + PT);
-    for (int m = 0; m < atom->num_angle[i]; m++) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      mytri.push_back(atom->angle_atom1[i][m]);
-      mytri.push_back(tag[i]);
-      mytri.push_back(atom->angle_atom3[i][m]);
-    }
+    BloodlbSurface::owned_triangles(atom, i, [&](tagint a, tagint c) { mytri.insert(mytri.end(), {a, tag[i], c}); });
   }
 
   // gather to rank 0

@@ -21,6 +21,7 @@
 #include "update.h"
 
 #include "bloodlb_args.h"
+#include "bloodlb_surface.h"
 #include "membrane.h"
 
 #include <algorithm>
@@ -122,18 +123,13 @@ void FixBloodlbCell::gather_triangles()
   tagint *tag = atom->tag;
   for (int i = 0; i < nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->molecule[i] <= 0) continue;
-    for (int m = 0; m < atom->num_angle[i]; m++) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      int a = atom->map(atom->angle_atom1[i][m]);
-      int c = atom->map(atom->angle_atom3[i][m]);
-      if (a < 0 || c < 0)
+    BloodlbSurface::owned_triangles(atom, i, [&](tagint a, tagint c) {
+      int v[3];
+      if (!BloodlbSurface::triangle_images(atom, domain, i, a, c, v))
         error->one(FLERR, "Fix bloodlb/cell: triangle {} {} {} has an atom missing on this rank "
-                          "at step {} (increase comm_modify cutoff)",
-                   atom->angle_atom1[i][m], tag[i], atom->angle_atom3[i][m], update->ntimestep);
-      a = domain->closest_image(i, a);
-      c = domain->closest_image(i, c);
-      tris_.push_back({a, i, c, (int) atom->molecule[i]});
-    }
+                          "at step {} (increase comm_modify cutoff)", a, tag[i], c, update->ntimestep);
+      tris_.push_back({v[0], i, v[2], (int) atom->molecule[i]});
+    });
   }
   tris_build_ = neighbor->ncalls;
 }
