@@ -25,13 +25,24 @@
 using namespace LAMMPS_NS;
 
 BloodlbSurface::BloodlbSurface(LAMMPS *lmp, const std::string &who, const std::string &cutname) :
-    Pointers(lmp), fm(nullptr), lmax(0.0), who_(who), cutname_(cutname), mgroupbit_(0), nmax_(0), stamp_(0)
+    Pointers(lmp), ledge(0.0), fm(nullptr), lmax(0.0), who_(who), cutname_(cutname), mgroupbit_(0), nmax_(0),
+    own_build_(-1), stamp_(0)
 {
 }
 
 BloodlbSurface::~BloodlbSurface()
 {
   memory->destroy(fm);
+}
+
+bool BloodlbSurface::triangle_images(Atom *atom, Domain *domain, int i, tagint a, tagint c, int v[3])
+{
+  const int ja = atom->map(a), jc = atom->map(c);
+  if (ja < 0 || jc < 0) return false;
+  v[0] = domain->closest_image(i, ja);
+  v[1] = i;
+  v[2] = domain->closest_image(i, jc);
+  return true;
 }
 
 // every rank gathers the triangles whose middle atom it owns, by atom IDs, and all ranks sort
@@ -45,12 +56,7 @@ void BloodlbSurface::build(int mgroupbit, const std::string &mgroup_id, double l
   std::vector<tagint> mine;
   for (int i = 0; i < nlocal; ++i) {
     if (!(atom->mask[i] & mgroupbit_)) continue;
-    for (int m = 0; m < atom->num_angle[i]; ++m) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      mine.push_back(atom->angle_atom1[i][m]);
-      mine.push_back(tag[i]);
-      mine.push_back(atom->angle_atom3[i][m]);
-    }
+    owned_triangles(atom, i, [&](tagint a, tagint c) { mine.insert(mine.end(), {a, tag[i], c}); });
   }
   int n = (int) mine.size();
   std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
@@ -137,28 +143,35 @@ void BloodlbSurface::check_edges()
 {
   double **x = atom->x;
   const tagint *tag = atom->tag;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & mgroupbit_)) continue;
-    for (int m = 0; m < atom->num_angle[i]; ++m) {
-      if (atom->angle_atom2[i][m] != tag[i] || atom->angle_type[i][m] <= 0) continue;
-      const tagint ta[2] = {atom->angle_atom1[i][m], atom->angle_atom3[i][m]};
-      int v[3] = {-1, i, -1};
-      for (int k = 0; k < 2; ++k) {
-        const int j = atom->map(ta[k]);
-        if (j < 0)
+  // local indices change only when the neighbour lists are rebuilt: look the triangles' atoms
+  // and their closest images up once per build
+  if (own_build_ != neighbor->ncalls) {
+    own_.clear();
+    for (int i = 0; i < atom->nlocal; ++i) {
+      if (!(atom->mask[i] & mgroupbit_)) continue;
+      owned_triangles(atom, i, [&](tagint a, tagint c) {
+        int v[3];
+        if (!triangle_images(atom, domain, i, a, c, v))
           error->one(FLERR, "{}: atom {} of a triangle of atom {} is missing on this rank at step {} (increase "
-                            "comm_modify cutoff)", who_, ta[k], tag[i], update->ntimestep);
-        v[2 * k] = domain->closest_image(i, j);
-      }
-      for (int e = 0; e < 3; ++e) {
-        const double l = bloodlb::vec3::distance(x[v[e]], x[v[(e + 1) % 3]]);
-        if (l > lmax)
-          error->one(FLERR, "{}: a triangle edge of atom {} is {:.6g} long at step {}, more than lmax = {:.6g}, so "
-                            "contacts near it could be missed: give a larger 'lmax'", who_, tag[i], l,
-                     update->ntimestep, lmax);
-      }
+                            "comm_modify cutoff)", who_, atom->map(a) < 0 ? a : c, tag[i], update->ntimestep);
+        own_.insert(own_.end(), v, v + 3);
+      });
+    }
+    own_build_ = neighbor->ncalls;
+  }
+  double lmine = 0.0;
+  for (std::size_t t = 0; t < own_.size(); t += 3) {
+    const int *v = &own_[t];
+    for (int e = 0; e < 3; ++e) {
+      const double l = bloodlb::vec3::distance(x[v[e]], x[v[(e + 1) % 3]]);
+      lmine = std::max(lmine, l);
+      if (l > lmax)
+        error->one(FLERR, "{}: a triangle edge of atom {} is {:.6g} long at step {}, more than lmax = {:.6g}, so "
+                          "contacts near it could be missed: give a larger 'lmax'", who_, tag[v[1]], l,
+                   update->ntimestep, lmax);
     }
   }
+  MPI_Allreduce(&lmine, &ledge, 1, MPI_DOUBLE, MPI_MAX, world);
 }
 
 // A triangle within rc - lmax of the point has all three vertices within rc, and the neighbour
