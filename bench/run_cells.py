@@ -69,15 +69,13 @@ WARMUP = 5
 VARIANTS = ("fluid", "ibm", "membrane", "full")
 DEFAULT_RANKS = (1, 2)
 
-SECTION_RE = {name: re.compile(r"^" + name + r"\s*\|\s*([\d.eE+-]+)\s*\|\s*([\d.eE+-]+)\s*\|", re.M)
-              for name in ("Bond", "Neigh", "Comm", "Modify", "Other")}
+SECTION_RE = rf.section_res(("Bond", "Neigh", "Comm", "Modify", "Other"))
 # timer full: min, avg, max, %varavg, %CPU
 FULL_RE = {name: re.compile(r"^" + name + r"\s*\|\s*[\d.eE+-]+\s*\|\s*([\d.eE+-]+)\s*\|\s*[\d.eE+-]+\s*\|"
                             r"\s*[\d.]+\s*\|\s*([\d.]+)\s*\|", re.M)
            for name in ("Bond", "Modify")}
 STYLE_TERMS = ("none", "bond", "angle", "dihedral", "cell")
 STYLE_STEPS = {False: 100, True: 20}
-ATOMS_RE = re.compile(r"^Loop time of .* steps with (\d+) atoms", re.M)
 
 
 def mesh_extent(mol):
@@ -221,20 +219,7 @@ def slot_centres(half):
 
 
 def run_once(args, ranks, inp, steps, log, rundir):
-    out = rf.run_mpi(args, ranks, [str(args.lmp), "-in", inp.name, "-log", "none"], log, rundir)
-    loops = rf.LOOP_RE.findall(out)
-    if not loops:
-        raise rf.RunError(f"no 'Loop time' line (log: {log})")
-    t, nproc, s = loops[-1]
-    if int(nproc) != ranks or int(s) != steps:
-        raise rf.RunError(f"last run was {s} steps on {nproc} procs, expected {steps} on {ranks}")
-    sec = {}
-    for name, rx in SECTION_RE.items():
-        m = rx.findall(out)
-        sec[name] = float(m[-1][1]) if m else math.nan    # avg over ranks, last run
-    atoms = ATOMS_RE.findall(out)
-    cpu = rf.CPU_RE.findall(out)
-    return float(t), sec, int(atoms[-1]) if atoms else -1, float(cpu[-1]) if cpu else math.nan
+    return rf.run_timed(args, ranks, inp, steps, log, rundir, SECTION_RE)
 
 
 def main():

@@ -63,6 +63,34 @@ class RunError(RuntimeError):
     pass
 
 
+ATOMS_RE = re.compile(r"^Loop time of .* steps with (\d+) atoms", re.M)
+
+
+def section_res(names):
+    """Regexes of LAMMPS's timing breakdown lines (min and avg time) for the named sections."""
+    return {name: re.compile(r"^" + name + r"\s*\|\s*([\d.eE+-]+)\s*\|\s*([\d.eE+-]+)\s*\|", re.M)
+            for name in names}
+
+
+def run_timed(args, ranks, inp, steps, log, rundir, sections):
+    """Run input file `inp` (a Path in rundir) on `ranks`; the loop time of its last run, the
+    average over ranks of each section in `sections` (from section_res), atom count and CPU use."""
+    out = run_mpi(args, ranks, [str(args.lmp), "-in", inp.name, "-log", "none"], log, rundir)
+    loops = LOOP_RE.findall(out)
+    if not loops:
+        raise RunError(f"no 'Loop time' line (log: {log})")
+    t, nproc, s = loops[-1]
+    if int(nproc) != ranks or int(s) != steps:
+        raise RunError(f"last run was {s} steps on {nproc} procs, expected {steps} on {ranks}")
+    sec = {}
+    for name, rx in sections.items():
+        m = rx.findall(out)
+        sec[name] = float(m[-1][1]) if m else math.nan    # avg over ranks, last run
+    atoms = ATOMS_RE.findall(out)
+    cpu = CPU_RE.findall(out)
+    return float(t), sec, int(atoms[-1]) if atoms else -1, float(cpu[-1]) if cpu else math.nan
+
+
 def bloodlb_input(nx, ny, nz, steps, grid=None):
     # Grid spacing dx=1, so box lengths equal node counts. The tilt xy is logged at the ends
     # of both runs to show the box really was sheared.

@@ -52,9 +52,7 @@ MAX_STRAIN = 0.45    # below fix deform's box flip at 0.5
 NP_RADIUS = 0.3
 NP_TEMP = 1e-3
 
-SECTION_RE = {name: re.compile(r"^" + name + r"\s*\|\s*([\d.eE+-]+)\s*\|\s*([\d.eE+-]+)\s*\|", re.M)
-              for name in ("Modify", "Comm", "Neigh")}
-ATOMS_RE = re.compile(r"^Loop time of .* steps with (\d+) atoms", re.M)
+SECTION_RE = rf.section_res(("Modify", "Comm", "Neigh"))
 
 
 def np_input(nx, ny, nz, steps, mode, n):
@@ -81,20 +79,7 @@ def np_input(nx, ny, nz, steps, mode, n):
 
 def run_once(args, ranks, inp, steps, log, rundir):
     """Loop time of the last run, its timing breakdown, atom count and CPU use."""
-    out = rf.run_mpi(args, ranks, [str(args.lmp), "-in", inp.name, "-log", "none"], log, rundir)
-    loops = rf.LOOP_RE.findall(out)
-    if not loops:
-        raise rf.RunError(f"no 'Loop time' line (log: {log})")
-    t, nproc, s = loops[-1]
-    if int(nproc) != ranks or int(s) != steps:
-        raise rf.RunError(f"last run was {s} steps on {nproc} procs, expected {steps} on {ranks}")
-    sec = {}
-    for name, rx in SECTION_RE.items():
-        m = rx.findall(out)
-        sec[name] = float(m[-1][1]) if m else math.nan    # avg over ranks, last run
-    atoms = ATOMS_RE.findall(out)
-    cpu = rf.CPU_RE.findall(out)
-    return float(t), sec, int(atoms[-1]) if atoms else -1, float(cpu[-1]) if cpu else math.nan
+    return rf.run_timed(args, ranks, inp, steps, log, rundir, SECTION_RE)
 
 
 def slope_through(x0, y0, xs, ys):
@@ -144,7 +129,9 @@ def main():
         m = rf.CASE_RE.match(name)
         if not m:
             sys.exit(f"run_np: bad case '{name}', expected e.g. 64x64x64_np2")
-        cases.append((name,) + tuple(int(g) for g in m.groups()))
+        if m.group(5):
+            sys.exit(f"run_np: case '{name}': a processor grid is not supported here, expected e.g. 64x64x64_np2")
+        cases.append((name,) + tuple(int(g) for g in m.groups()[:4]))
     busy = rf.other_running()
     if busy:
         rf.note(f"run_np: warning: {busy} other runnable process(es) now; numbers may be noisy")
