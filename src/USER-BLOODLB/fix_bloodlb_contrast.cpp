@@ -378,15 +378,15 @@ void FixBloodlbContrast::setup(int /*vflag*/)
 }
 
 // In post_force the vertices are at t + dt already (fix bloodlb/ibm moves them in
-// initial_integrate) and fix bloodlb/fluid wrapped them in y with the tilt of t + dt; the box
-// still has the tilt of t (fix deform moves it in end_of_step). The fluid's step from t to t + dt,
+// initial_integrate) and fix bloodlb/fluid wrapped them in y with the tilt of t + dt (its
+// tilt_next(), which the box also has except on a flip step). The fluid's step from t to t + dt,
 // in its end_of_step, then relaxes with the flags of the cells at t + dt, and its .vti of t + dt
 // shows them.
 void FixBloodlbContrast::post_force(int /*vflag*/)
 {
   const bigint s = update->ntimestep;
   if (s % every_ != 0 && !(check_every_ > 0 && s % check_every_ == 0) && s != leak_step_) return;
-  const double tilt = domain->triclinic ? domain->xy + domain->h_rate[5] * update->dt : 0.0;
+  const double tilt = fluid_->tilt_next();
   refresh(tilt, false);
 }
 

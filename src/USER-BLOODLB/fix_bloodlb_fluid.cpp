@@ -77,16 +77,67 @@ FixBloodlbFluid::~FixBloodlbFluid() = default;
 
 int FixBloodlbFluid::setmask()
 {
-  return PRE_EXCHANGE | POST_FORCE | END_OF_STEP;
+  return POST_INTEGRATE | PRE_EXCHANGE | PRE_NEIGHBOR | POST_FORCE | END_OF_STEP;
 }
 
 /* ----------------------------------------------------------------------
-   LAMMPS wraps atoms (pre_exchange, then Domain::pbc) after they have moved to t + dt but before
-   fix deform has tilted the box to t + dt, so an atom crossing the sheared y boundary during a
-   run lands one step's slide, U dt, away from the image it belongs to (a wrap at the start of a
-   run has no such lag). The fluid's images are at the right offset, so this fix does the y wrap
-   itself, with the tilt of t + dt, and LAMMPS's pbc finds nothing left to do in y. Image flags
-   and the velocity remap of fix deform (remap v) are updated as Domain::pbc would.
+   LAMMPS computes the forces of t + dt with the box of t: fix deform tilts the box in
+   end_of_step, after them. Ghost images across the sheared y boundary then sit one step's slide,
+   U dt, behind, and every bond, angle, dihedral or surface force that spans the boundary sees a
+   spurious strain U dt / (its length). So the box gets the tilt of t + dt here, before the ghosts
+   are updated (the forward communication or, on reneighbouring steps, pbc and borders); fix
+   deform's end_of_step sets the same value (it computes the tilt from the time, not by
+   increments). On the step fix deform flips the box, its pre_exchange sets the flipped tilt of t
+   afresh; pre_neighbor then advances it and moves the ghost images made across the sheared
+   boundary by the same U dt.
+------------------------------------------------------------------------- */
+
+void FixBloodlbFluid::post_integrate()
+{
+  tilt_advanced_ = false;
+  if (!domain->triclinic || !deform_ || domain->h_rate[5] == 0.0) return;
+  if (deform_->force_reneighbor && deform_->next_reneighbor == update->ntimestep) return;    // a flip
+  tilt_now_ = domain->xy;
+  domain->xy += domain->h_rate[5] * update->dt;
+  domain->set_global_box();
+  domain->set_local_box();
+  tilt_advanced_ = true;
+}
+
+void FixBloodlbFluid::pre_neighbor()
+{
+  if (tilt_advanced_ || !domain->triclinic || !deform_ || domain->h_rate[5] == 0.0) return;
+  if (!(deform_->force_reneighbor && deform_->next_reneighbor == update->ntimestep)) return;
+  // the flip step: borders made the ghosts with the tilt of t; a ghost beyond the box in y is
+  // an image across the sheared boundary (one box length away: the cutoff is shorter)
+  tilt_now_ = domain->xy;
+  const double d = domain->h_rate[5] * update->dt;
+  domain->xy += d;
+  domain->set_global_box();
+  domain->set_local_box();
+  double **x = atom->x;
+  const double lo = domain->boxlo[1], hi = domain->boxhi[1];
+  for (int i = atom->nlocal; i < atom->nlocal + atom->nghost; ++i) {
+    if (x[i][1] >= hi) x[i][0] += d;
+    else if (x[i][1] < lo) x[i][0] -= d;
+  }
+  tilt_advanced_ = true;
+}
+
+double FixBloodlbFluid::tilt_next() const
+{
+  if (!domain->triclinic) return 0.0;
+  return tilt_advanced_ ? domain->xy : domain->xy + domain->h_rate[5] * update->dt;
+}
+
+/* ----------------------------------------------------------------------
+   LAMMPS wraps atoms (pre_exchange, then Domain::pbc) after they have moved to t + dt. Unless
+   post_integrate could give the box the tilt of t + dt (a flip step), the box still has the tilt
+   of t then, and an atom crossing the sheared y boundary would land one step's slide, U dt, away
+   from the image it belongs to (a wrap at the start of a run has no such lag). The fluid's images
+   are at the right offset, so this fix does the y wrap itself, with the tilt of t + dt, and
+   LAMMPS's pbc finds nothing left to do in y. Image flags and the velocity remap of fix deform
+   (remap v) are updated as Domain::pbc would.
 ------------------------------------------------------------------------- */
 
 void FixBloodlbFluid::pre_exchange()
@@ -96,7 +147,7 @@ void FixBloodlbFluid::pre_exchange()
   imageint *image = atom->image;
   const int *mask = atom->mask;
   const double lo = domain->boxlo[1], hi = domain->boxhi[1], Ly = domain->yprd;
-  const double shift = domain->xy + domain->h_rate[5] * update->dt;    // xy(t + dt)
+  const double shift = tilt_next();
   const bool vremap = domain->deform_vremap;
   for (int i = 0; i < atom->nlocal; ++i) {
     int dir = 0;
@@ -309,6 +360,10 @@ void FixBloodlbFluid::init()
     error->all(FLERR, "Fix bloodlb/fluid requires run_style verlet");
   check_timestep();
   check_other_fixes();
+  deform_ = nullptr;
+  tilt_advanced_ = false;
+  for (int i = 0; i < modify->nfix; ++i)
+    if (utils::strmatch(modify->fix[i]->style, "^deform")) deform_ = dynamic_cast<FixDeform *>(modify->fix[i]);
   // a fix bloodlb/contrast sets it again in its setup; an unfixed one must not leave its array
   set_contrast(nullptr, 1.0);
   set_tau();
@@ -383,8 +438,8 @@ void FixBloodlbFluid::setup(int /*vflag*/)
 void FixBloodlbFluid::post_force(int /*vflag*/)
 {
   // fix deform moves the box in end_of_step, possibly before this fix's end_of_step, so the
-  // tilt at the start of the step is taken here
-  tilt_now_ = domain->triclinic ? domain->xy : 0.0;
+  // tilt at the start of the step is taken here (or in post_integrate, before it advanced it)
+  if (!tilt_advanced_) tilt_now_ = domain->triclinic ? domain->xy : 0.0;    // else post_integrate's
 }
 
 void FixBloodlbFluid::end_of_step()

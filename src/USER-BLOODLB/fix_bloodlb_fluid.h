@@ -31,7 +31,9 @@ class FixBloodlbFluid : public Fix {
   int setmask() override;
   void init() override;
   void setup(int) override;
+  void post_integrate() override;
   void pre_exchange() override;
+  void pre_neighbor() override;
   void post_force(int) override;
   void end_of_step() override;
   void reset_dt() override;
@@ -55,6 +57,9 @@ class FixBloodlbFluid : public Fix {
   // (before end_of_step). They are summed over ranks and images and act on the fluid in this
   // step's collision.
   void request_force_field(const char *who);
+  // The box tilt xy at t + dt, the end of the current step (during a step; fix deform sets the
+  // box to it in end_of_step): the tilt the positions of t + dt are wrapped with.
+  double tilt_next() const;
   // The fields, valid from setup on: the velocity (velocity units) of the current state, and
   // the force field of this step. Points map onto them with node_coords.
   const bloodlb::HaloField &velocity_field() const { return *ufield_; }
@@ -96,6 +101,8 @@ class FixBloodlbFluid : public Fix {
   bool initialised_;
   bool mach_warned_;
   double tilt_now_;         // box tilt xy at the start of the current step
+  class FixDeform *deform_ = nullptr;    // the fix deform shearing the box, if any
+  bool tilt_advanced_ = false;    // post_integrate set the box tilt to xy(t + dt) this step
   double offset_used_;      // LE offset of the last step (distance units, in [0,Lx))
   double mach_max_;         // of the last step
   bigint stats_step_;
