@@ -90,6 +90,7 @@ STYLES = [
         ("radius", [("0.5", "pos", "radius")]),
         ("coupling", [("one-way", "word", "coupling")]),
         ("friction_g", [("auto", "pos", "friction_g")]),
+        ("stencil", [("2", "word", "stencil")]),
     ], {"fluid", "temp", "seed", "radius"}, None),
     ("compute msd/nonaffine", NP_SCENE, "compute c all msd/nonaffine", [], set(), None),
     ("fix bloodlb/morse", MORSE_SCENE, "fix m np bloodlb/morse", [
@@ -105,6 +106,7 @@ STYLES = [
     ("fix bloodlb/ibm", IBM_SCENE, "fix ibm all bloodlb/ibm", [
         ("fluid", [("fl", "id", "fluid")]),
         ("maxmove", [("0.2", "frac1", "maxmove")]),
+        ("stencil", [("cos", "word", "stencil")]),
     ], {"fluid"}, None),
     ("fix bloodlb/contrast", IBM_SCENE, "fix ct all bloodlb/contrast", [
         ("fluid", [("fl", "id", "fluid")]),
