@@ -253,6 +253,16 @@ void BloodlbSurface::unpack_reverse(int n, const int *list, const double *buf)
   }
 }
 
+int BloodlbSurface::cell_count(const Atom *atom, int groupbit, MPI_Comm world)
+{
+  tagint mx = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) mx = std::max(mx, atom->molecule[i]);
+  tagint all = 0;
+  MPI_Allreduce(&mx, &all, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  return (int) all;
+}
+
 void BloodlbSurface::add_forces() const
 {
   double **f = atom->f;

@@ -31,6 +31,8 @@ class BloodlbSurface : protected Pointers {
   // local indices v of the triangle (a, i, c), a and c at their images closest to i; false if
   // either is not on this rank
   static bool triangle_images(Atom *atom, class Domain *domain, int i, tagint a, tagint c, int v[3]);
+  // the number of cells: the largest molecule ID among the atoms of groupbit, over all ranks
+  static int cell_count(const Atom *atom, int groupbit, MPI_Comm world);
 
   // who: the fix's name for its messages ("Fix bloodlb/morse"); cutname: the name of its cutoff
   BloodlbSurface(class LAMMPS *, const std::string &who, const std::string &cutname);

@@ -52,7 +52,7 @@ ComputeBloodlbCell::ComputeBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
   if (atom->molecular != Atom::MOLECULAR || !atom->avec->angles_allow)
     p.fail("needs the cells' triangles as angles (atom style with angles)");
 
-  ncell_ = max_molecule();
+  ncell_ = BloodlbSurface::cell_count(atom, groupbit, world);
   if (ncell_ < 1)
     p.fail(fmt::format("group '{}' has no atom with a molecule ID > 0 (no cell)", arg[1]));
 
@@ -69,20 +69,10 @@ ComputeBloodlbCell::~ComputeBloodlbCell()
   memory->destroy(array);
 }
 
-int ComputeBloodlbCell::max_molecule() const
-{
-  tagint mx = 0;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (atom->mask[i] & groupbit) mx = std::max(mx, atom->molecule[i]);
-  tagint all = 0;
-  MPI_Allreduce(&mx, &all, 1, MPI_LMP_TAGINT, MPI_MAX, world);
-  return (int) all;
-}
-
 void ComputeBloodlbCell::init()
 {
   // rows are fixed once thermo and fix ave/time have seen them
-  const int n = max_molecule();
+  const int n = BloodlbSurface::cell_count(atom, groupbit, world);
   if (n != ncell_)
     error->all(FLERR, "Compute bloodlb/cell: the largest molecule ID in group '{}' is now {}, "
                       "was {} when the compute was defined: redefine the compute",

@@ -47,7 +47,6 @@ class ComputeBloodlbCell : public Compute {
   std::vector<double> centre_loc_, centre_;    // per cell: mass, m x (3), m v (3)
   std::vector<bloodlb::cell_shape::Moments> mom_loc_, mom_;
 
-  int max_molecule() const;
 };
 
 }    // namespace LAMMPS_NS

@@ -7,6 +7,8 @@
 
 #include "compute_bloodlb_stress.h"
 
+#include "bloodlb_surface.h"
+
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
@@ -46,20 +48,10 @@ void ComputeBloodlbStress::init()
                       "bloodlb/membrane");
 }
 
-int ComputeBloodlbStress::max_molecule() const
-{
-  tagint mx = 0;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (atom->mask[i] & groupbit) mx = std::max(mx, atom->molecule[i]);
-  tagint all = 0;
-  MPI_Allreduce(&mx, &all, 1, MPI_LMP_TAGINT, MPI_MAX, world);
-  return (int) all;
-}
-
 void ComputeBloodlbStress::compute_vector()
 {
   invoked_vector = update->ntimestep;
-  ncell_ = max_molecule();
+  ncell_ = BloodlbSurface::cell_count(atom, groupbit, world);
   loc_.assign((std::size_t) PER_CELL * (ncell_ + 1), 0.0);
   sum_.assign(loc_.size(), 0.0);
   double **x = atom->x, **f = atom->f;

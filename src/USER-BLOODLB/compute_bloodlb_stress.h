@@ -29,7 +29,6 @@ class ComputeBloodlbStress : public Compute {
  private:
   int ncell_;                    // molecule IDs 1..ncell_
   std::vector<double> loc_, sum_;    // per cell: n, sum x (3), sum f (3), sum x f (9)
-  int max_molecule() const;
 };
 
 }    // namespace LAMMPS_NS

@@ -107,17 +107,6 @@ void FixBloodlbCell::min_post_force(int vflag)
   post_force(vflag);
 }
 
-int FixBloodlbCell::find_ncell()
-{
-  tagint mx = 0;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++)
-    if (atom->mask[i] & groupbit) mx = std::max(mx, atom->molecule[i]);
-  tagint all = 0;
-  MPI_Allreduce(&mx, &all, 1, MPI_LMP_TAGINT, MPI_MAX, world);
-  return (int) all;
-}
-
 // the triangles this rank owns, with local indices of the closest images to the owner
 void FixBloodlbCell::gather_triangles()
 {
@@ -172,7 +161,7 @@ void FixBloodlbCell::triangle_positions(const Tri &t, double **pos, bool unwrap,
 
 void FixBloodlbCell::compute_references()
 {
-  ncell_ = find_ncell();
+  ncell_ = BloodlbSurface::cell_count(atom, groupbit, world);
   gather_triangles();
   std::vector<double> c0;
   centroids(atom->x0, false, c0);
@@ -210,7 +199,7 @@ void FixBloodlbCell::post_force(int vflag)
   // neighbour lists are rebuilt (atoms are added or migrate only then)
   if (ref_stale_) compute_references();
   else if (tris_build_ != neighbor->ncalls) {
-    if (find_ncell() != ncell_) compute_references();
+    if (BloodlbSurface::cell_count(atom, groupbit, world) != ncell_) compute_references();
     else gather_triangles();
   }
 

@@ -57,7 +57,6 @@ class FixBloodlbCell : public Fix {
   bigint tris_build_;          // neighbor->ncalls of the atom indices tris_ holds
   std::vector<double> pos_;    // per triangle its 3 vertices relative to the centroid, this step
 
-  int find_ncell();
   void gather_triangles();
   void centroids(double **pos, bool unwrap, std::vector<double> &c);
   void triangle_positions(const Tri &t, double **pos, bool unwrap, const double *c, double p[3][3]);
