@@ -77,7 +77,7 @@ FixBloodlbFluid::~FixBloodlbFluid() = default;
 
 int FixBloodlbFluid::setmask()
 {
-  return POST_INTEGRATE | PRE_EXCHANGE | PRE_NEIGHBOR | POST_FORCE | END_OF_STEP;
+  return POST_INTEGRATE | PRE_EXCHANGE | PRE_NEIGHBOR | END_OF_STEP;
 }
 
 /* ----------------------------------------------------------------------
@@ -94,10 +94,12 @@ int FixBloodlbFluid::setmask()
 
 void FixBloodlbFluid::post_integrate()
 {
+  // the tilt at the start of the step (fix deform moves the box in end_of_step, possibly before
+  // this fix's end_of_step), for the fluid's step
+  tilt_now_ = domain->triclinic ? domain->xy : 0.0;
   tilt_advanced_ = false;
   if (!domain->triclinic || !deform_ || domain->h_rate[5] == 0.0) return;
   if (deform_->force_reneighbor && deform_->next_reneighbor == update->ntimestep) return;    // a flip
-  tilt_now_ = domain->xy;
   domain->xy += domain->h_rate[5] * update->dt;
   domain->set_global_box();
   domain->set_local_box();
@@ -110,7 +112,7 @@ void FixBloodlbFluid::pre_neighbor()
   if (!(deform_->force_reneighbor && deform_->next_reneighbor == update->ntimestep)) return;
   // the flip step: borders made the ghosts with the tilt of t; a ghost beyond the box in y is
   // an image across the sheared boundary (one box length away: the cutoff is shorter)
-  tilt_now_ = domain->xy;
+  tilt_now_ = domain->xy;    // fix deform's flipped tilt of t
   const double d = domain->h_rate[5] * update->dt;
   domain->xy += d;
   domain->set_global_box();
@@ -434,13 +436,6 @@ void FixBloodlbFluid::setup(int /*vflag*/)
 /* ----------------------------------------------------------------------
    time stepping
 ------------------------------------------------------------------------- */
-
-void FixBloodlbFluid::post_force(int /*vflag*/)
-{
-  // fix deform moves the box in end_of_step, possibly before this fix's end_of_step, so the
-  // tilt at the start of the step is taken here (or in post_integrate, before it advanced it)
-  if (!tilt_advanced_) tilt_now_ = domain->triclinic ? domain->xy : 0.0;    // else post_integrate's
-}
 
 void FixBloodlbFluid::end_of_step()
 {

@@ -34,7 +34,6 @@ class FixBloodlbFluid : public Fix {
   void post_integrate() override;
   void pre_exchange() override;
   void pre_neighbor() override;
-  void post_force(int) override;
   void end_of_step() override;
   void reset_dt() override;
   double compute_vector(int) override;
