@@ -40,7 +40,6 @@ Numbers to <build-dir>/bench/cells.csv (one row per case and variant) and
 """
 
 import argparse
-import csv
 import math
 import os
 import re
@@ -198,10 +197,7 @@ def run_styles(args, rundir, mol, slots, verts, bdir):
                          ns_max=1e9 * max(c[0] for c in costs) / n,
                          cpu_ns_max=1e9 * max(c[1] for c in costs) / n))
     out = bdir / "bench" / f"{args.out}_styles.csv"
-    with open(out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    rf.write_csv(out, rows)
     rf.note(f"run_cells: wrote {out}")
 
 
@@ -351,15 +347,9 @@ def main():
                           repeat_spread_fluid=spread["fluid"], repeat_spread_full=spread["full"]))
 
     out = bdir / "bench" / f"{args.out}.csv"
-    with open(out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    rf.write_csv(out, rows)
     out2 = bdir / "bench" / f"{args.out}_split.csv"
-    with open(out2, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(split[0]))
-        w.writeheader()
-        w.writerows(split)
+    rf.write_csv(out2, split)
     rf.note(f"run_cells: wrote {out} and {out2}")
 
 

@@ -175,16 +175,19 @@ def run_lammps(args, ranks, text, steps, stem, rundir):
     times, cpu = [], []
     for i in range(args.repeat):
         log = rundir / (f"{stem}.log" if args.repeat == 1 else f"{stem}.{i + 1}.log")
-        out = run_mpi(args, ranks, [str(args.lmp), "-in", inp.name, "-log", "none"], log, rundir)
-        loops = LOOP_RE.findall(out)
-        if not loops:
-            raise RunError(f"no 'Loop time' line (log: {log})")
-        t, n, s = loops[-1]
-        if int(n) != ranks or int(s) != steps:
-            raise RunError(f"last run was {s} steps on {n} procs, expected {steps} on {ranks}")
-        times.append(float(t))
-        cpu += [float(c) for c in CPU_RE.findall(out)[-1:]]
+        t, _, _, c = run_timed(args, ranks, inp, steps, log, rundir, {})
+        times.append(t)
+        if not math.isnan(c):
+            cpu.append(c)
     return min(times), max(times), min(cpu, default=math.nan)
+
+
+def write_csv(path, rows, fields=None):
+    """rows (dicts) to a CSV file; the columns are fields, or the first row's keys."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields or (list(rows[0]) if rows else ["case"]))
+        w.writeheader()
+        w.writerows(rows)
 
 
 def copy_bandwidth(args, ranks, rundir):
@@ -338,10 +341,7 @@ def main():
         })
 
     csv_path = bdir / "bench" / "fluid.csv"
-    with open(csv_path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["case"])
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(csv_path, rows)
     print(f"results: {csv_path} (inputs and logs in {rundir})")
     print("reproduce: make bench  (or: python3 bench/run_fluid.py --build-dir build [--quick])")
     return 1 if failed else 0

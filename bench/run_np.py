@@ -28,7 +28,6 @@ All numbers go to <build-dir>/bench/np.csv; inputs and logs to <build-dir>/bench
 """
 
 import argparse
-import csv
 import math
 import os
 import re
@@ -220,10 +219,7 @@ def main():
               "loop_time_median_s", "ns_per_step", "modify_s", "comm_s", "neigh_s", "cpu_use_pct", "ns_per_node_step",
               "fixed_overhead", "fixed_overhead_median", "ns_per_np_step", "np_to_node_ratio"]
     csv_path = bdir / "bench" / f"{args.out}.csv"
-    with open(csv_path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, restval="")
-        w.writeheader()
-        w.writerows(rows)
+    rf.write_csv(csv_path, rows, fields)
     print(f"results: {csv_path} (inputs and logs in {rundir})")
     print("reproduce: make bench  (or: /usr/bin/python3 bench/run_np.py --build-dir build "
           "[--quick] [--cases 64x64x64_np1] [--nps 5000,50000])")
