@@ -23,7 +23,6 @@ the 1 vs 2 rank runs of the fluid benchmark (build/bench/fluid.csv).
 """
 import argparse
 import csv
-import itertools
 import math
 import sys
 
