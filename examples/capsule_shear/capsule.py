@@ -108,19 +108,41 @@ def bbr_deformation(ca, ks_over_gs):
     return 0.625 * ca * (3.0 + 1.0 / ks_over_gs)
 
 
-def linear_response(ca, ks_over_gs):
-    """(D, inclination in degrees) of the linear membrane dynamics with the rotation kept, at
-    lambda = 1: in the frame turning with the vorticity the strain rotates at gdot, and the
-    l = 2 displacement, normal a (n.A.n) and tangential a (1 - nn) B n, relaxes under the
-    Stokes single layer of the sphere acting on its elastic load. That operator on l = 2 fields
-    follows from two exact results (a rigid sphere's traction 5 mu E.n; Taylor's lambda = 1
-    drop, D = 35/32 Ca): S[Y n] = a/(35 mu) (4 Y n + grad Y), S[grad Y] = a/(35 mu) (6 Y n +
-    5 grad Y). Its steady state is Barthes-Biesel & Rallison's D at first order, and its phase
-    lag the O(Ca) inclination deficit (115.7 degrees x Ca for K_s = 3 G_s)."""
+def drop_mobility(lam):
+    """The surface velocity of a spherical drop of viscosity ratio lam (radius 1, outer viscosity
+    1) on l = 2 fields, in the basis (Y n, grad_s Y) of Y = n.E.n: S (2 x 2, columns the load
+    Y n and grad_s Y of the membrane on the fluid) and the load-free velocity in the strain flow
+    E.x (Lamb's solution inside and outside, velocity continuous, traction jump = load). At
+    lam = 1 S is the single layer's a/(35 mu) [[4, 6], [1, 5]] and the load-free velocity the
+    strain flow's (2, 1)."""
+    d = 38 * lam ** 2 + 89 * lam + 48    # (2 lam + 3)(19 lam + 16)
+    S = np.array([[10 * (lam + 1), 6 * (3 * lam + 2)], [3 * lam + 2, 13 * lam + 12]]) / d
+    return S, np.array([10.0, 5.0]) / (2 * lam + 3)
+
+
+def linear_response(ca, ks_over_gs, lam=1.0):
+    """(D, inclination in degrees) of the linear membrane dynamics with the rotation kept: in the
+    frame turning with the vorticity the strain rotates at gdot, and the l = 2 displacement,
+    normal a (n.A.n) and tangential a (1 - nn) B n, moves with the surface velocity of the
+    drop of viscosity ratio lam under its elastic load (drop_mobility). At lam = 1 that is the
+    Stokes single layer, S[Y n] = a/(35 mu) (4 Y n + grad Y), S[grad Y] = a/(35 mu) (6 Y n +
+    5 grad Y), which also follows from two exact results (a rigid sphere's traction 5 mu E.n;
+    Taylor's lambda = 1 drop, D = 35/32 Ca). Its steady state is Barthes-Biesel & Rallison's D
+    at first order for any lam, and its phase lag the O(Ca) inclination deficit (115.7 degrees
+    x Ca for K_s = 3 G_s at lam = 1)."""
     g, e = 1.0 / ca, 0.5    # G_s / (mu a) in units of gdot; strain rate amplitude gdot / 2
     k = ks_over_gs * g
     M = np.array([[-4 * k / 35, 6 * k / 35 - 12 * g / 35], [12 * k / 35, -18 * k / 35 - 20 * g / 35]])
-    amp = np.linalg.solve(1j * np.eye(2) - M, np.array([1.0, 1.0])) * 1j * e
+    force = np.array([1.0, 1.0])
+    if lam != 1.0:
+        # M = C S_1 Q (C: velocity coefficients to (dA/dt, dB/dt), Q: the elastic load of (A, B));
+        # the drop replaces S_1 by S_lam and the strain flow's surface velocity by the drop's
+        C = np.diag([1.0, 2.0])
+        S1, u1 = drop_mobility(1.0)
+        Sl, ul = drop_mobility(lam)
+        M = C @ Sl @ np.linalg.inv(S1) @ np.linalg.inv(C) @ M
+        force = force * ul[0] / u1[0]
+    amp = np.linalg.solve(1j * np.eye(2) - M, force) * 1j * e
     return abs(amp[0]), np.degrees(np.angle(amp[0])) / 2
 
 
@@ -140,10 +162,11 @@ def parameters(a, ca, re, level=3, ks_over_gs=3.0):
                 kd=kd, factor=fac, nv=len(x))
 
 
-def scene(p, box, strains, every=50, extra="", ibm=""):
+def scene(p, box, strains, every=50, extra="", ibm="", lam=1.0):
     """LAMMPS input (lattice units) for the capsule at the box centre, sheared for `strains`;
     thermo: step, strain, D, inclination (shape volume), volume, area, omega_z. `ibm`: more
-    keywords of fix bloodlb/ibm (e.g. "every 5"; thermo then every multiple of it)."""
+    keywords of fix bloodlb/ibm (e.g. "every 5" (thermo then every multiple of it) or
+    "stencil 4"); `lam`: the interior's viscosity over the exterior's (fix bloodlb/contrast)."""
     L = box
     steps = int(round(strains / p["gdot"]))
     steps -= steps % every
@@ -173,6 +196,7 @@ timestep 1.0
 fix fl all bloodlb/fluid dx 1.0 viscosity {MU!r} density 1.0 init couette
 fix ibm all bloodlb/ibm fluid fl {ibm}
 fix shear all deform 1 xy erate {p['gdot']!r} remap v
+{f"fix ct all bloodlb/contrast fluid fl lambda {lam!r}" if lam != 1.0 else ""}
 compute c all bloodlb/cell shape volume
 variable strain equal step*{p['gdot']!r}
 thermo_style custom step v_strain c_c[1][15] c_c[1][16] c_c[1][18] c_c[1][17] c_c[1][9]
@@ -182,10 +206,10 @@ run {steps}
 """
 
 
-def run(lmp, workdir, p, box, strains, name, every=50, timeout=1200, ibm=""):
+def run(lmp, workdir, p, box, strains, name, every=50, timeout=1200, ibm="", lam=1.0):
     os.makedirs(workdir, exist_ok=True)
     write_molecule(os.path.join(workdir, f"capsule{p['level']}.mol"), p["level"], p["a"])
-    out = run_lammps(lmp, workdir, scene(p, box, strains, every, ibm=ibm), name, timeout=timeout)
+    out = run_lammps(lmp, workdir, scene(p, box, strains, every, ibm=ibm, lam=lam), name, timeout=timeout)
     t = thermo(out)[-1]
     return dict(strain=t["v_strain"], D=t["c_c[1][15]"], theta=t["c_c[1][16]"],
                 volume=t["c_c[1][18]"], area=t["c_c[1][17]"], omega=t["c_c[1][9]"], out=out,
@@ -193,18 +217,23 @@ def run(lmp, workdir, p, box, strains, name, every=50, timeout=1200, ibm=""):
 
 
 def loop_times(out):
-    """(loop seconds per step, bond+angle+dihedral seconds per step) of the last run in a LAMMPS
-    output: the Loop time line and the Bond row of the timing breakdown."""
+    """(loop seconds per step, bond+angle+dihedral seconds per step, CPU seconds per step) of the
+    last run in a LAMMPS output: the Loop time line, the Bond row of the timing breakdown and the
+    "% CPU use" line (the CPU time is the loop time times the ranks times that share, which on a
+    shared machine is what the run itself used)."""
     loop = bond = steps = None
+    share = 1.0
     for line in out.splitlines():
         if line.startswith("Loop time of"):
             w = line.split()
-            loop, steps = float(w[3]), float(w[8])
+            loop, nproc, steps = float(w[3]), int(w[5]), float(w[8])
         elif line.startswith("Bond ") and "|" in line:
             bond = float(line.split("|")[2])
+        elif "% CPU use with" in line:
+            share = float(line.split("%")[0]) / 100.0
     if loop is None or not steps:
         return None
-    return loop / steps, (bond or 0.0) / steps
+    return loop / steps, (bond or 0.0) / steps, loop * nproc * share / steps
 
 
 def steady(series, periods=1):

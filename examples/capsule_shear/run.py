@@ -39,6 +39,15 @@ CSV_K = os.path.join(here, "capsule_every.csv")
 PNG_K = os.path.join(root, "doc", "img", "capsule_every.png")
 FIELDS_K = ("every", "ca", "D", "theta", "errD", "errtheta", "step_s", "bond_s", "ok")
 FIELDS = ("a", "ca", "ks", "D", "Dth", "ratio", "theta", "drift", "dV", "wall")
+CSV_LAM = os.path.join(here, "capsule_lambda.csv")
+FIELDS_LAM = ("lam", "a", "ca", "ks", "D", "theta", "drift", "dV", "cpu_per_strain", "ok", "error")
+CSV_COST = os.path.join(here, "capsule_cost.csv")
+FIELDS_COST = ("param", "value", "a", "nv", "stencil", "every", "ca", "D", "theta", "errD", "errtheta",
+               "cpu_per_strain", "strains", "ok", "error")
+CSV_STAB = os.path.join(here, "capsule_stability.csv")
+FIELDS_STAB = ("stencil", "var", "value", "fixed", "ok", "strains", "stiffness", "mach", "error")
+CSV_BI = os.path.join(here, "capsule_published.csv")
+PNG_COST = os.path.join(root, "doc", "img", "capsule_cost.png")
 
 
 def write_csv(rows):
@@ -48,28 +57,57 @@ def write_csv(rows):
             f.write(",".join(f"{r[k]:.6g}" for k in FIELDS) + "\n")
 
 
+def published():
+    """The published neo-Hookean points of capsule_published.csv (Ca in capsule.py's Ca_G)."""
+    import csv
+    with open(CSV_BI) as f:
+        return list(csv.DictReader(ln for ln in f if not ln.startswith("#")))
+
+
 def plot():
+    """doc/img/capsule_shear.png: D and the inclination against Ca at lambda = 1
+    (capsule_shear.csv and the lambda = 1 rows of capsule_lambda.csv) and lambda = 5
+    (capsule_lambda.csv), the linear dynamics for each lambda, Barthes-Biesel & Rallison's
+    first-order law and the published neo-Hookean curves (capsule_published.csv)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     rows = np.genfromtxt(CSV, delimiter=",", names=True)
     ks = rows["ks"][0]
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.6))
-    c = np.linspace(0, rows["ca"].max() * 1.05, 50)
-    lin = np.array([capsule.linear_response(x, ks) for x in c[1:]])
-    ax.plot(c, capsule.bbr_deformation(c, ks), "k-", label="Barthes-Biesel & Rallison 1981")
-    ax.plot(c[1:], lin[:, 0], "k:", label="linear dynamics with rotation")
-    ax.plot(rows["ca"], rows["D"], "o", label=f"a = {rows['a'][0]:g} dx (vertex radius)")
+    lr = [r for r in _rows(CSV_LAM) if r["ok"] == "1" and float(r["a"]) == 4.0]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    cmax = 0.32
+    c = np.linspace(0, cmax, 60)
+    ax.plot(c, capsule.bbr_deformation(c, ks), "k-", lw=0.8, label="Barthes-Biesel & Rallison 1981 (any lambda)")
+    for lam, col in ((1.0, "C0"), (5.0, "C3")):
+        lin = np.array([capsule.linear_response(x, ks, lam) for x in c[1:]])
+        ax.plot(c[1:], lin[:, 0], ":", color=col, label=f"linear dynamics with rotation, lambda {lam:g}")
+        bx.plot(c[1:], lin[:, 1], ":", color=col, label=f"linear dynamics, lambda {lam:g}")
+        ca = [float(r["ca"]) for r in lr if float(r["lam"]) == lam]
+        D = [float(r["D"]) for r in lr if float(r["lam"]) == lam]
+        th = [float(r["theta"]) for r in lr if float(r["lam"]) == lam]
+        if lam == 1.0:
+            ca, D, th = list(rows["ca"]) + ca, list(rows["D"]) + D, list(rows["theta"]) + th
+        o = np.argsort(ca)
+        ax.plot(np.array(ca)[o], np.array(D)[o], "o-", color=col, label=f"this code, lambda {lam:g}, a = 4 dx")
+        bx.plot(np.array(ca)[o], np.array(th)[o], "o-", color=col, label=f"this code, lambda {lam:g}")
+    for src, mk in (("Ramanujan", "s"), ("Doddi", "^")):
+        pts = [r for r in published() if r["source"].startswith(src) and float(r["ca_G"]) <= cmax]
+        ax.errorbar([float(r["ca_G"]) for r in pts], [float(r["D"]) for r in pts],
+                    yerr=[float(r["err"]) for r in pts], fmt=mk, color="k", mfc="none",
+                    label=pts[0]["source"].split(" 19")[0].split(" 20")[0] + " (neo-Hookean, lambda 1)")
+    ax.set_xlim(0, cmax)
+    ax.set_ylim(0, 0.45)
     ax.set_xlabel("Ca = mu gdot a / G_s")
     ax.set_ylabel("Taylor deformation D")
-    ax.legend(fontsize=8)
-    bx.plot(rows["ca"], rows["theta"], "o")
-    bx.plot(c[1:], lin[:, 1], "k:", label="linear dynamics with rotation")
+    ax.legend(fontsize=6.5)
     bx.axhline(45, color="k", lw=0.8)
-    bx.legend(fontsize=8)
+    bx.set_xlim(0, cmax)
+    bx.legend(fontsize=7)
     bx.set_xlabel("Ca")
     bx.set_ylabel("inclination (degrees)")
-    fig.suptitle(f"capsule in Lees-Edwards shear, K_s = {ks:g} G_s, lambda = 1, Re = 0.1", fontsize=9)
+    fig.suptitle(f"capsule in Lees-Edwards shear, K_s = {ks:g} G_s, Re = 0.1, 642 vertices (wlc/pow + local area)",
+                 fontsize=9)
     fig.tight_layout()
     fig.savefig(PNG, dpi=110)
     print("wrote", PNG)
@@ -90,6 +128,148 @@ def case(lmp, scratch, a, ca, re, strains, ks, keep=False):
     th = capsule.bbr_deformation(ca, ks)
     return dict(a=a, ca=ca, ks=ks, D=s["D"], Dth=th, ratio=s["D"] / th, theta=s["theta"],
                 drift=s["drift"], dV=r["volume"][-1] / r["volume"][0] - 1, wall=wall, steps=r["strain"][-1] / p["gdot"])
+
+
+def attempt(lmp, work, p, strains, ibm="", lam=1.0, every=50):
+    """One capsule run; returns (result or None, the first ERROR line or '', the last strain
+    reached, CPU seconds per strain). A run that stops with an ERROR, or whose D is not finite,
+    has failed (an instability check fired or the fluid broke down)."""
+    try:
+        r = capsule.run(lmp, work, p, int(round(8 * p["a"])), strains, "capsule", every=every,
+                        timeout=None, ibm=ibm, lam=lam)
+    except RuntimeError:
+        log = open(os.path.join(work, "log.capsule")).read()
+        err = [ln for ln in log.splitlines() if ln.startswith("ERROR")]
+        t = capsule.thermo(log)
+        reached = t[-1]["v_strain"][-1] if t and len(t[-1].get("v_strain", [])) else 0.0
+        return None, (err[0] if err else "no ERROR line"), reached, np.nan
+    cpu = r["loop"][2] / p["gdot"]
+    if not np.all(np.isfinite(r["D"])):
+        return None, "D not finite", r["strain"][-1], cpu
+    return r, "", r["strain"][-1], cpu
+
+
+def _upsert(path, fields, keys, row):
+    """Replace the row of `path` with the same values of `keys` (or append it): sweeps are
+    resumable and partial results are kept as they come."""
+    rows = []
+    if os.path.exists(path):
+        import csv
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+    rows = [r for r in rows if any(str(r[k]) != str(row[k]) for k in keys)]
+    rows.append({k: row[k] for k in fields})
+    with open(path, "w") as f:
+        f.write(",".join(fields) + "\n")
+        for r in rows:
+            f.write(",".join(_fmt(r[k]) for k in fields) + "\n")
+
+
+def _fmt(v):
+    try:
+        return f"{float(v):.6g}"
+    except ValueError:
+        return str(v).replace(",", ";")
+
+
+def lambda_sweep(lmp, scratch, lam, cas, a, re, strains, ks=3.0):
+    """D and the inclination against Ca at viscosity ratio lam (fix bloodlb/contrast), one row of
+    capsule_lambda.csv per case."""
+    for ca in cas:
+        p = capsule.parameters(a, ca, re, ks_over_gs=ks)
+        work = os.path.join(scratch, f"lam{lam:g}_a{a:g}_ca{ca:g}")
+        r, err, reached, cpu = attempt(lmp, work, p, strains, lam=lam)
+        row = dict(lam=lam, a=a, ca=ca, ks=ks, D=np.nan, theta=np.nan, drift=np.nan, dV=np.nan,
+                   cpu_per_strain=cpu, ok=0, error=err)
+        if r is not None:
+            s = capsule.steady(r)
+            row.update(D=s["D"], theta=s["theta"], drift=s["drift"],
+                       dV=r["volume"][-1] / r["volume"][0] - 1, ok=1)
+        _upsert(CSV_LAM, FIELDS_LAM, ("lam", "a", "ca", "ks"), row)
+        print(f"lambda {lam:g} a {a:g} Ca {ca:g}: D = {row['D']:.5f} (BBR {capsule.bbr_deformation(ca, ks):.5f}), "
+              f"theta = {row['theta']:.2f}, drift {row['drift']:+.4f}, dV {row['dV']:+.5f}, "
+              f"{cpu:.1f} CPU s/strain {err}", flush=True)
+
+
+# accuracy against cost: each case differs from the base (a = 4, 642 vertices, stencil 2,
+# every 1, Ca 0.025) in one parameter
+CHART_CASES = {
+    "stencil": [dict(stencil=s) for s in ("2", "3", "4", "cos")],
+    "radius": [dict(a=r) for r in (4.0, 6.0, 8.0)],
+    "vertices": [dict(level=lv) for lv in (2, 3, 4)],
+}
+
+
+def chart_sweep(lmp, scratch, which, ca, re, strains, only=None):
+    """The capsule at one Ca for each case of CHART_CASES[which]: D and the inclination against
+    the linear membrane dynamics with the rotation kept at the vertex radius (capsule.
+    linear_response; its D is Barthes-Biesel & Rallison's to O(Ca^3)) and the CPU seconds per
+    strain, one row of capsule_cost.csv each."""
+    for c in CHART_CASES[which]:
+        q = dict(a=4.0, level=3, stencil="2")
+        q.update(c)
+        value = c[list(c)[0]]
+        if only and str(value) not in only:
+            continue
+        p = capsule.parameters(q["a"], ca, re, level=q["level"])
+        work = os.path.join(scratch, f"chart_{which}_{value}_ca{ca:g}")
+        ibm = f"stencil {q['stencil']}" if q["stencil"] != "2" else ""
+        r, err, reached, cpu = attempt(lmp, work, p, strains, ibm=ibm)
+        Dl, thl = capsule.linear_response(ca, 3.0)
+        row = dict(param=which, value=value, a=q["a"], nv=p["nv"], stencil=q["stencil"], every=1, ca=ca,
+                   D=np.nan, theta=np.nan, errD=np.nan, errtheta=np.nan, cpu_per_strain=cpu,
+                   strains=reached, ok=0, error=err)
+        if r is not None:
+            s = capsule.steady(r)
+            row.update(D=s["D"], theta=s["theta"], errD=s["D"] / Dl - 1, errtheta=s["theta"] - thl, ok=1)
+        _upsert(CSV_COST, FIELDS_COST, ("param", "value", "ca"), row)
+        print(f"{which} = {value}: D = {row['D']:.5f} ({100 * row['errD']:+.2f}% of {Dl:.5f}), theta = "
+              f"{row['theta']:.2f} ({row['errtheta']:+.2f} deg of {thl:.2f}), {cpu:.1f} CPU s per strain {err}",
+              flush=True)
+    plot_cost()
+
+
+def stability_sweep(lmp, scratch, stencils, var, fixed, start, strains, factor=2.0, refine=2, cap=None):
+    """Per kernel, the largest value of `var` ('ca' at Re = fixed, or 're' at Ca = fixed: the
+    lattice time step at fixed physics) with which the capsule (a = 4, 642 vertices) runs
+    `strains` strains without an ERROR: values grow by `factor` from `start` until a run fails
+    (or `cap`), then `refine` geometric bisections of the last bracket. One row of
+    capsule_stability.csv per run."""
+    for st in stencils:
+        ibm = f"stencil {st}" if st != "2" else ""
+
+        def trial(v):
+            ca, re = (v, fixed) if var == "ca" else (fixed, v)
+            p = capsule.parameters(4.0, ca, re)
+            work = os.path.join(scratch, f"stab_{st}_{var}{v:.4g}_{fixed:g}")
+            r, err, reached, cpu = attempt(lmp, work, p, strains, ibm=ibm)
+            ok = r is not None
+            mach = p["gdot"] * 16 * 3 ** 0.5    # the box edge's speed over the lattice sound speed
+            row = dict(stencil=st, var=var, value=v, fixed=fixed, ok=int(ok), strains=reached,
+                       stiffness=p["gs"] / capsule.MU, mach=mach, error=err)
+            _upsert(CSV_STAB, FIELDS_STAB, ("stencil", "var", "value", "fixed"), row)
+            print(f"stencil {st}: {var} = {v:.4g} ({'Re' if var == 'ca' else 'Ca'} {fixed:g}, G_s dt/(mu dx) = "
+                  f"{row['stiffness']:.3g}, Mach {mach:.3f}): {'ok' if ok else 'FAILED at strain %.2f: %s' % (reached, err)}",
+                  flush=True)
+            return ok
+
+        lo, hi, v = None, None, start
+        while True:
+            if trial(v):
+                lo = v
+                v *= factor
+                if cap is not None and v > cap:
+                    break
+            else:
+                hi = v
+                break
+        for _ in range(refine if (lo is not None and hi is not None) else 0):
+            mid = (lo * hi) ** 0.5
+            if trial(mid):
+                lo = mid
+            else:
+                hi = mid
+        print(f"stencil {st}: largest stable {var} {lo}, first failing {hi}", flush=True)
 
 
 def every_sweep(lmp, scratch, ks, ca, a, re, strains):
@@ -158,6 +338,63 @@ def plot_every():
     print("wrote", PNG_K)
 
 
+def _rows(path):
+    import csv
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def plot_cost():
+    """doc/img/capsule_cost.png: |error of D| and |error of the inclination| against CPU seconds
+    per strain, one panel per parameter (capsule_cost.csv; the update interval K from
+    capsule_every.csv, whose cost is the whole step per strain)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = [r for r in _rows(CSV_COST) if r["ok"] == "1"]
+    panels = [("stencil", "kernel (stencil)"), ("radius", "radius a (dx)"), ("vertices", "vertices")]
+    fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
+    for ax, (param, title) in zip(axes, panels):
+        sel = [r for r in rows if r["param"] == param]
+        if not sel:
+            continue
+        cost = np.array([float(r["cpu_per_strain"]) for r in sel])
+        eD = np.array([100 * abs(float(r["errD"])) for r in sel])
+        eT = np.array([abs(float(r["errtheta"])) for r in sel])
+        lab = [r["value"] if param != "vertices" else r["nv"] for r in sel]
+        ax.loglog(cost, eD, "o", label="|D / D_lin - 1| (%)")
+        ax.loglog(cost, eT, "s", label="|theta - theta_lin| (deg)")
+        for x, y, t in zip(cost, eD, lab):
+            ax.annotate(str(t), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("CPU s per strain")
+    axes[0].set_ylabel("error against the linear theory")
+    axes[0].legend(fontsize=7)
+    ev = _rows(CSV_K)
+    ax = axes[3]
+    if ev:
+        gdot = capsule.parameters(4.0, float(ev[0]["ca"]), 0.1)["gdot"]
+        ok = [r for r in ev if r["ok"] == "1" and int(float(r["every"])) > 1]
+        cost = np.array([float(r["step_s"]) / gdot for r in ok])
+        eD = np.array([100 * abs(float(r["errD"])) for r in ok])
+        eT = np.array([abs(float(r["errtheta"])) for r in ok])
+        ax.loglog(cost, eD, "o", label="|D_K / D_1 - 1| (%)")
+        ax.loglog(cost, eT, "s", label="|theta_K - theta_1| (deg)")
+        for x, y, r in zip(cost, eD, ok):
+            ax.annotate(f"K={int(float(r['every']))}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+        ax.set_title("update interval K (against K = 1; wall s of the step)", fontsize=9)
+        ax.set_xlabel("s per strain")
+        ax.legend(fontsize=7)
+    fig.suptitle("capsule in shear, Ca = 0.025, K_s = 3 G_s, lambda = 1, Re = 0.1: base a = 4 dx, 642 vertices, "
+                 "stencil 2, K = 1; reference: the linear membrane dynamics with the rotation (capsule.linear_response)",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(PNG_COST, dpi=110)
+    print("wrote", PNG_COST)
+
+
 def show(rows):
     print(f"{'a/dx':>5} {'Ca':>7} {'Ks/Gs':>5} {'D':>9} {'D_BBR':>9} {'D/D_BBR':>8} {'theta':>7} "
           f"{'drift':>7} {'dV/V':>8} {'wall s':>7}")
@@ -178,9 +415,32 @@ def main():
     ap.add_argument("--resolutions", action="store_true")
     ap.add_argument("--plot-only", action="store_true")
     ap.add_argument("--every", type=int, nargs="+", help="membrane update intervals K (fix bloodlb/ibm every K)")
+    ap.add_argument("--lam", type=float, help="viscosity ratio (fix bloodlb/contrast): the Ca sweep into capsule_lambda.csv")
+    ap.add_argument("--chart", choices=sorted(CHART_CASES), help="accuracy against cost for one parameter")
+    ap.add_argument("--only", nargs="+", help="with --chart: only these values")
+    ap.add_argument("--stability", choices=("ca", "re"), help="per kernel, the largest Ca (at Re --fixed) or Re (at Ca --fixed)")
+    ap.add_argument("--stencils", nargs="+", default=["2", "3", "4", "cos"])
+    ap.add_argument("--fixed", type=float, help="with --stability: the Re (for ca) or the Ca (for re)")
+    ap.add_argument("--start", type=float, help="with --stability: the first (stable) value")
+    ap.add_argument("--cap", type=float, help="with --stability: stop growing beyond this value")
+    ap.add_argument("--plot-cost", action="store_true", help="redraw doc/img/capsule_cost.png")
     a = ap.parse_args()
+    if a.plot_cost:
+        plot_cost()
+        return
     if a.plot_only:
         plot_every() if a.every else plot()
+        return
+    if a.lam is not None:
+        lambda_sweep(a.lmp, a.scratch, a.lam, a.ca, a.a, a.re, a.strains, a.ks)
+        plot()
+        return
+    if a.chart:
+        ca = a.ca[0] if a.ca != ap.get_default("ca") else 0.025
+        chart_sweep(a.lmp, a.scratch, a.chart, ca, a.re, a.strains, a.only)
+        return
+    if a.stability:
+        stability_sweep(a.lmp, a.scratch, a.stencils, a.stability, a.fixed, a.start, a.strains, cap=a.cap)
         return
     if a.every:
         ca = a.ca[0] if a.ca != ap.get_default("ca") else 0.025
