@@ -253,15 +253,16 @@ def hasimoto_velocity(force, ah, box):
     return force / (6 * np.pi * MU * ah) * (1 - HASIMOTO * x + 4.19 * x ** 3 - 27.4 * x ** 6)
 
 
-def hydrodynamic_radius(lmp, workdir, p, box, steps=1000, force=2.0e-4):
+def hydrodynamic_radius(lmp, workdir, p, box, steps=1000, force=2.0e-4, ibm=""):
     """The capsule's hydrodynamic radius in the lattice: pulled through the resting periodic
     fluid by `force` spread over its vertices (fix addforce), the fluid's net force balanced by
-    a uniform body force, its steady centre velocity inverted through hasimoto_velocity."""
+    a uniform body force, its steady centre velocity inverted through hasimoto_velocity. `ibm`:
+    more keywords of fix bloodlb/ibm (e.g. "stencil 4")."""
     os.makedirs(workdir, exist_ok=True)
     write_molecule(os.path.join(workdir, f"capsule{p['level']}.mol"), p["level"], p["a"])
     s = scene(p, box, 1.0).split("timestep")[0] + f"""timestep 1.0
 fix fl all bloodlb/fluid dx 1.0 viscosity {MU!r} density 1.0 force {-force / box ** 3!r} 0 0
-fix ibm all bloodlb/ibm fluid fl
+fix ibm all bloodlb/ibm fluid fl {ibm}
 fix push all addforce {force / p['nv']!r} 0 0
 compute c all bloodlb/cell
 thermo_style custom step c_c[1][4]

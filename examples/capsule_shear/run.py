@@ -37,13 +37,13 @@ CSV = os.path.join(here, "capsule_shear.csv")
 PNG = os.path.join(root, "doc", "img", "capsule_shear.png")
 CSV_K = os.path.join(here, "capsule_every.csv")
 PNG_K = os.path.join(root, "doc", "img", "capsule_every.png")
-FIELDS_K = ("every", "ca", "D", "theta", "errD", "errtheta", "step_s", "bond_s", "ok")
+FIELDS_K = ("every", "ca", "D", "theta", "errD", "errtheta", "step_s", "bond_s", "ok", "cpu_per_strain")
 FIELDS = ("a", "ca", "ks", "D", "Dth", "ratio", "theta", "drift", "dV", "wall")
 CSV_LAM = os.path.join(here, "capsule_lambda.csv")
 FIELDS_LAM = ("lam", "a", "ca", "ks", "D", "theta", "drift", "dV", "cpu_per_strain", "ok", "error")
 CSV_COST = os.path.join(here, "capsule_cost.csv")
 FIELDS_COST = ("param", "value", "a", "nv", "stencil", "every", "ca", "D", "theta", "errD", "errtheta",
-               "cpu_per_strain", "strains", "ok", "error")
+               "cpu_per_strain", "strains", "ok", "error", "ah", "errD_h", "errtheta_h")
 CSV_STAB = os.path.join(here, "capsule_stability.csv")
 FIELDS_STAB = ("stencil", "var", "value", "fixed", "ok", "strains", "stiffness", "mach", "error")
 CSV_BI = os.path.join(here, "capsule_published.csv")
@@ -157,12 +157,12 @@ def _upsert(path, fields, keys, row):
         import csv
         with open(path) as f:
             rows = list(csv.DictReader(f))
-    rows = [r for r in rows if any(str(r[k]) != str(row[k]) for k in keys)]
-    rows.append({k: row[k] for k in fields})
+    rows = [r for r in rows if any(_fmt(r[k]) != _fmt(row[k]) for k in keys)]
+    rows.append(row)
     with open(path, "w") as f:
         f.write(",".join(fields) + "\n")
         for r in rows:
-            f.write(",".join(_fmt(r[k]) for k in fields) + "\n")
+            f.write(",".join(_fmt(r.get(k, "nan")) for k in fields) + "\n")
 
 
 def _fmt(v):
@@ -229,6 +229,34 @@ def chart_sweep(lmp, scratch, which, ca, re, strains, only=None):
     plot_cost()
 
 
+def drag_rows(lmp, scratch):
+    """The hydrodynamic radius a_h (capsule.hydrodynamic_radius, the same stencil, radius and
+    mesh) of each row of capsule_cost.csv, and its errors against the theory at Ca_h = Ca a_h/a
+    (the resolution's offset removed), written back into the rows."""
+    import csv
+    rows = _rows(CSV_COST)
+    done = {}
+    for row in rows:
+        if row["ok"] != "1":
+            continue
+        key = (row["stencil"], row["a"], row["nv"])
+        if key not in done:
+            a_ = float(row["a"])
+            level = {162: 2, 642: 3, 2562: 4}[int(float(row["nv"]))]
+            p = capsule.parameters(a_, float(row["ca"]), 0.1, level=level)
+            ibm = f"stencil {row['stencil']}" if row["stencil"] != "2" else ""
+            done[key] = capsule.hydrodynamic_radius(lmp, os.path.join(scratch, "drag_" + "_".join(key)), p,
+                                                    int(round(8 * a_)), ibm=ibm)[0]
+            print(f"stencil {row['stencil']}, a {a_:g}, {row['nv']} vertices: a_h = {done[key]:.4f}", flush=True)
+        ah = done[key]
+        Dl, thl = capsule.linear_response(float(row["ca"]) * ah / float(row["a"]), 3.0)
+        row.update(ah=ah, errD_h=float(row["D"]) / Dl - 1, errtheta_h=float(row["theta"]) - thl)
+    with open(CSV_COST, "w") as f:
+        f.write(",".join(FIELDS_COST) + "\n")
+        for row in rows:
+            f.write(",".join(_fmt(row.get(k, "nan")) for k in FIELDS_COST) + "\n")
+
+
 def stability_sweep(lmp, scratch, stencils, var, fixed, start, strains, factor=2.0, refine=2, cap=None):
     """Per kernel, the largest value of `var` ('ca' at Re = fixed, or 're' at Ca = fixed: the
     lattice time step at fixed physics) with which the capsule (a = 4, 642 vertices) runs
@@ -258,7 +286,7 @@ def stability_sweep(lmp, scratch, stencils, var, fixed, start, strains, factor=2
             if trial(v):
                 lo = v
                 v *= factor
-                if cap is not None and v > cap:
+                if cap is not None and (v > cap if factor > 1 else v < cap):
                     break
             else:
                 hi = v
@@ -269,7 +297,8 @@ def stability_sweep(lmp, scratch, stencils, var, fixed, start, strains, factor=2
                 lo = mid
             else:
                 hi = mid
-        print(f"stencil {st}: largest stable {var} {lo}, first failing {hi}", flush=True)
+        print(f"stencil {st}: {'largest' if factor > 1 else 'smallest'} stable {var} {lo}, first failing {hi}",
+              flush=True)
 
 
 def every_sweep(lmp, scratch, ks, ca, a, re, strains):
@@ -289,11 +318,11 @@ def every_sweep(lmp, scratch, ks, ca, a, re, strains):
             err = [ln for ln in log.splitlines() if ln.startswith("ERROR")]
             print(f"K = {k}: failed: {err[0] if err else 'no ERROR line'}", flush=True)
             rows.append(dict(every=k, ca=ca, D=np.nan, theta=np.nan, errD=np.nan, errtheta=np.nan,
-                             step_s=np.nan, bond_s=np.nan, ok=0))
+                             step_s=np.nan, bond_s=np.nan, ok=0, cpu_per_strain=np.nan))
             continue
         st = capsule.steady(r)
         rows.append(dict(every=k, ca=ca, D=st["D"], theta=st["theta"], step_s=r["loop"][0],
-                         bond_s=r["loop"][1], ok=1))
+                         bond_s=r["loop"][1], ok=1, cpu_per_strain=r["loop"][2] / p["gdot"]))
         ref = rows[0]
         rows[-1]["errD"] = st["D"] / ref["D"] - 1
         rows[-1]["errtheta"] = st["theta"] - ref["theta"]
@@ -347,48 +376,58 @@ def _rows(path):
 
 
 def plot_cost():
-    """doc/img/capsule_cost.png: |error of D| and |error of the inclination| against CPU seconds
-    per strain, one panel per parameter (capsule_cost.csv; the update interval K from
-    capsule_every.csv, whose cost is the whole step per strain)."""
+    """doc/img/capsule_cost.png: the error of D and of the inclination against CPU seconds per
+    strain, one panel per parameter (capsule_cost.csv; the base case, a = 4, 642 vertices,
+    stencil 2, K = 1, is in every panel; the update interval K from capsule_every.csv, against
+    K = 1). Open symbols: against the theory at the vertex radius; filled: at the hydrodynamic
+    radius of the same stencil, radius and mesh (run.py --drag)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     rows = [r for r in _rows(CSV_COST) if r["ok"] == "1"]
-    panels = [("stencil", "kernel (stencil)"), ("radius", "radius a (dx)"), ("vertices", "vertices")]
-    fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
-    for ax, (param, title) in zip(axes, panels):
+    base = [r for r in rows if r["param"] == "stencil" and r["value"] == "2"]
+    panels = [("stencil", "kernel (stencil)", "value"), ("radius", "radius a (dx)", "a"),
+              ("vertices", "vertices", "nv")]
+    fig, axes = plt.subplots(1, 4, figsize=(15, 4))
+    for ax, (param, title, labkey) in zip(axes, panels):
         sel = [r for r in rows if r["param"] == param]
+        if param != "stencil":
+            sel = [r for r in base if all(r[labkey] != s[labkey] for s in sel)] + sel
         if not sel:
             continue
         cost = np.array([float(r["cpu_per_strain"]) for r in sel])
-        eD = np.array([100 * abs(float(r["errD"])) for r in sel])
-        eT = np.array([abs(float(r["errtheta"])) for r in sel])
-        lab = [r["value"] if param != "vertices" else r["nv"] for r in sel]
-        ax.loglog(cost, eD, "o", label="|D / D_lin - 1| (%)")
-        ax.loglog(cost, eT, "s", label="|theta - theta_lin| (deg)")
-        for x, y, t in zip(cost, eD, lab):
-            ax.annotate(str(t), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+        for key, mk, col, lab in (("errD", "o", "C0", "D, vertex radius (%)"),
+                                  ("errD_h", "o", "C0", "D, hydrodynamic radius (%)"),
+                                  ("errtheta", "s", "C1", "inclination, vertex radius (deg)"),
+                                  ("errtheta_h", "s", "C1", "inclination, hydrodynamic radius (deg)")):
+            y = np.array([abs(float(r.get(key, "nan") or "nan")) * (100 if key.startswith("errD") else 1) for r in sel])
+            ok = np.isfinite(y)
+            if ok.any():
+                ax.plot(cost[ok], y[ok], mk, color=col, mfc="none" if not key.endswith("_h") else col, label=lab)
+        for x, r in zip(cost, sel):
+            y = abs(float(r["errD"])) * 100
+            ax.annotate(str(r[labkey]).replace(".0", ""), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
+        ax.set_yscale("log")
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("CPU s per strain")
-    axes[0].set_ylabel("error against the linear theory")
-    axes[0].legend(fontsize=7)
+    axes[0].set_ylabel("|error| against the linear theory")
+    axes[0].legend(fontsize=6.5)
     ev = _rows(CSV_K)
     ax = axes[3]
-    if ev:
-        gdot = capsule.parameters(4.0, float(ev[0]["ca"]), 0.1)["gdot"]
-        ok = [r for r in ev if r["ok"] == "1" and int(float(r["every"])) > 1]
-        cost = np.array([float(r["step_s"]) / gdot for r in ok])
-        eD = np.array([100 * abs(float(r["errD"])) for r in ok])
-        eT = np.array([abs(float(r["errtheta"])) for r in ok])
-        ax.loglog(cost, eD, "o", label="|D_K / D_1 - 1| (%)")
-        ax.loglog(cost, eT, "s", label="|theta_K - theta_1| (deg)")
-        for x, y, r in zip(cost, eD, ok):
-            ax.annotate(f"K={int(float(r['every']))}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
-        ax.set_title("update interval K (against K = 1; wall s of the step)", fontsize=9)
-        ax.set_xlabel("s per strain")
-        ax.legend(fontsize=7)
-    fig.suptitle("capsule in shear, Ca = 0.025, K_s = 3 G_s, lambda = 1, Re = 0.1: base a = 4 dx, 642 vertices, "
-                 "stencil 2, K = 1; reference: the linear membrane dynamics with the rotation (capsule.linear_response)",
+    ok = [r for r in ev if r["ok"] == "1" and int(float(r["every"])) > 1 and r.get("cpu_per_strain", "nan") != "nan"]
+    if ok:
+        cost = np.array([float(r["cpu_per_strain"]) for r in ok])
+        ax.plot(cost, [100 * abs(float(r["errD"])) for r in ok], "o", color="C0", label="D_K / D_1 - 1 (%)")
+        ax.plot(cost, [abs(float(r["errtheta"])) for r in ok], "s", color="C1", label="theta_K - theta_1 (deg)")
+        for x, r in zip(cost, ok):
+            ax.annotate(f"K={int(float(r['every']))}", (x, 100 * abs(float(r["errD"]))), textcoords="offset points",
+                        xytext=(4, 4), fontsize=8)
+        ax.set_yscale("log")
+        ax.legend(fontsize=6.5)
+    ax.set_title("update interval K (against K = 1)", fontsize=9)
+    ax.set_xlabel("CPU s per strain")
+    fig.suptitle("capsule in shear, Ca = 0.025, K_s = 3 G_s, lambda = 1, Re = 0.1; base: a = 4 dx, 642 vertices, "
+                 "stencil 2, K = 1; theory: linear membrane dynamics with the rotation (capsule.linear_response)",
                  fontsize=9)
     fig.tight_layout()
     fig.savefig(PNG_COST, dpi=110)
@@ -423,8 +462,15 @@ def main():
     ap.add_argument("--fixed", type=float, help="with --stability: the Re (for ca) or the Ca (for re)")
     ap.add_argument("--start", type=float, help="with --stability: the first (stable) value")
     ap.add_argument("--cap", type=float, help="with --stability: stop growing beyond this value")
+    ap.add_argument("--factor", type=float, default=2.0,
+                    help="with --stability: the step of the scan (below 1: the smallest stable value)")
     ap.add_argument("--plot-cost", action="store_true", help="redraw doc/img/capsule_cost.png")
+    ap.add_argument("--drag", action="store_true", help="the hydrodynamic radius of each capsule_cost.csv row")
     a = ap.parse_args()
+    if a.drag:
+        drag_rows(a.lmp, a.scratch)
+        plot_cost()
+        return
     if a.plot_cost:
         plot_cost()
         return
@@ -440,7 +486,8 @@ def main():
         chart_sweep(a.lmp, a.scratch, a.chart, ca, a.re, a.strains, a.only)
         return
     if a.stability:
-        stability_sweep(a.lmp, a.scratch, a.stencils, a.stability, a.fixed, a.start, a.strains, cap=a.cap)
+        stability_sweep(a.lmp, a.scratch, a.stencils, a.stability, a.fixed, a.start, a.strains,
+                        factor=a.factor, cap=a.cap)
         return
     if a.every:
         ca = a.ca[0] if a.ca != ap.get_default("ca") else 0.025
