@@ -16,6 +16,17 @@ its 45 degree limit. doc/cells_validation.rst has the results and their discussi
                            Ca = 0.025 (--ca), a = 4: D and theta against K = 1, cost per step,
                            the largest stable K; writes capsule_every.csv, doc/img/capsule_every.png
                            (--plot-only --every redraws it)
+  run.py --lam 5 --ca ...  the viscosity ratio (fix bloodlb/contrast): D and theta against Ca
+                           into capsule_lambda.csv (also --lam 1, --a 6), drawn with the
+                           published neo-Hookean points (capsule_published.csv) and the drop's
+                           linear dynamics for each lambda
+  run.py --chart stencil|vertices|radius [--only ...]   accuracy against cost: each case differs
+                           from a = 4, 642 vertices, stencil 2 in one parameter; rows of
+                           capsule_cost.csv; --drag adds each row's hydrodynamic radius and the
+                           errors at it; --plot-cost draws doc/img/capsule_cost.png
+  run.py --stability ca|re --fixed X --start Y [--factor F --cap Z]   per kernel (--stencils), the
+                           largest (F > 1) or smallest (F < 1) Ca at Re X, or Re at Ca X, that
+                           runs --strains without an ERROR; rows of capsule_stability.csv
 The sweep writes capsule_shear.csv here (the one kept is of the default sweep) and draws
 doc/img/capsule_shear.png. Other logs go to --scratch (default build/capsule_shear).
 """
