@@ -251,6 +251,8 @@ def drag_rows(lmp, scratch):
         if row["ok"] != "1":
             continue
         key = (row["stencil"], row["a"], row["nv"])
+        if key not in done and row.get("ah", "nan") not in ("", "nan"):
+            done[key] = float(row["ah"])    # measured before: kept (rerun a case to renew it)
         if key not in done:
             a_ = float(row["a"])
             level = {162: 2, 642: 3, 2562: 4}[int(float(row["nv"]))]
