@@ -20,11 +20,11 @@ rotation lowers it by 3.6% at lambda = 5 (0.5% at lambda = 1), and the inclinati
    a), while the fluid sees the membrane at a_h, so the shell a < r < a_h, that fraction of
    the hydrodynamic interior, keeps the plasma's viscosity (measured -27%).
 3. Volume within 0.5% and D steady over the last mesh period (3%), as at lambda = 1.
-4. Rigid limit at lambda = 5: a stiff capsule (Ca = 0.002, Re = 0.02) spins at gdot/2 within
+4. Rigid limit at lambda = 5: a stiff capsule (Ca = 0.004, Re = 0.04) spins at gdot/2 within
    2% (a sphere in Stokes shear turns at half the shear rate whatever its interior viscosity;
    omega_z = L_z / I_zz of the vertices from compute bloodlb/cell, averaged over the last strain:
-   the samples carry a ripple of about 2.5% as the vertices cross the lattice, measured mean
-   +0.7%): the viscous interior turns with the membrane, without a torque of its own.
+   the samples, every 50 steps, spread over -1.6% to +2.4%, a ripple not analysed; measured
+   mean +0.9%): the viscous interior turns with the membrane, without a torque of its own.
 """
 import os
 import sys
@@ -62,11 +62,11 @@ ck.check(abs(q - 1) <= shell and 45 - s["theta"] > 45 - th1,
          f"{q:.3f} (bound 1 - (a/a_h)^3 = {shell:.3f}), and beyond lambda 1's {45 - th1:.2f}")
 
 # rigid limit at lambda = 5: G_s dt / (mu dx) = gdot a / Ca = 0.42, stable with the trilinear stencil
-pr = capsule.parameters(A, 0.002, 0.02)
+pr = capsule.parameters(A, 0.004, 0.04)
 rr = capsule.run(a.lmp, os.path.join(a.workdir, "rigid"), pr, BOX, 1.5, "rigid", lam=LAM)
 sel = rr["strain"] >= 0.5
 w = rr["omega"][sel] / (-pr["gdot"] / 2)
 ck.check(abs(w.mean() - 1) <= 0.02,
-         f"stiff capsule (Ca 0.002, D {rr['D'][-1]:.4f}) at lambda {LAM}: mean omega_z / (-gdot/2) over the last strain "
+         f"stiff capsule (Ca 0.004, D {rr['D'][-1]:.4f}) at lambda {LAM}: mean omega_z / (-gdot/2) over the last strain "
          f"{w.mean():.4f} (2%; the samples, every 50 steps, {w.min():.4f} - {w.max():.4f})")
 ck.finish()
