@@ -12,9 +12,8 @@ rotation lowers it by 3.6% at lambda = 5 (0.5% at lambda = 1), and the inclinati
 1. D at Ca = 0.025 against that theory at the hydrodynamic radius a_h (measured from the
    capsule's Stokes drag in the same lattice, as cells.capsule_shear does) within 5%, the bound
    and the reason of cells.capsule_shear at lambda = 1 (measured -3.8% with a_h = 4.56). This
-   checks that the contrast leaves the first-order D alone (a leaking or mis-placed viscous
-   region changes it); D alone would not notice a contrast that did nothing (lambda = 1's D is
-   2% above this theory), the inclination does.
+   checks that the contrast leaves the first-order D alone; D alone would not notice a
+   contrast that did nothing (lambda = 1's D is 2% above this theory), the inclination does.
 2. The inclination deficit 45 - theta against the theory at a_h, its relative error within
    1 - (a/a_h)^3 (32%), and beyond the lambda = 1 theory's deficit (which a missing contrast
    would give: 3.3 degrees against 8.7). The bound is the contrast's interface offset:
