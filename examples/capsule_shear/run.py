@@ -56,7 +56,7 @@ CSV_COST = os.path.join(here, "capsule_cost.csv")
 FIELDS_COST = ("param", "value", "a", "nv", "stencil", "every", "ca", "D", "theta", "errD", "errtheta",
                "cpu_per_strain", "strains", "ok", "error", "ah", "errD_h", "errtheta_h")
 CSV_STAB = os.path.join(here, "capsule_stability.csv")
-FIELDS_STAB = ("stencil", "var", "value", "fixed", "ok", "strains", "stiffness", "mach", "error")
+FIELDS_STAB = ("stencil", "var", "value", "fixed", "ok", "strains", "stiffness", "mach", "error", "lam")
 CSV_BI = os.path.join(here, "capsule_published.csv")
 PNG_COST = os.path.join(root, "doc", "img", "capsule_cost.png")
 
@@ -168,7 +168,8 @@ def _upsert(path, fields, keys, row):
         import csv
         with open(path) as f:
             rows = list(csv.DictReader(f))
-    rows = [r for r in rows if any(_fmt(r[k]) != _fmt(row[k]) for k in keys)]
+    # a column added later reads as its default (lam = 1) in the older rows
+    rows = [r for r in rows if any(_fmt(r.get(k) or "1") != _fmt(row[k]) for k in keys)]
     rows.append(row)
     with open(path, "w") as f:
         f.write(",".join(fields) + "\n")
@@ -270,7 +271,8 @@ def drag_rows(lmp, scratch):
             f.write(",".join(_fmt(row.get(k, "nan")) for k in FIELDS_COST) + "\n")
 
 
-def stability_sweep(lmp, scratch, stencils, var, fixed, start, strains, factor=2.0, refine=2, cap=None):
+def stability_sweep(lmp, scratch, stencils, var, fixed, start, strains, factor=2.0, refine=2, cap=None,
+                    lam=1.0):
     """Per kernel, the largest value of `var` ('ca' at Re = fixed, or 're' at Ca = fixed: the
     lattice time step at fixed physics) with which the capsule (a = 4, 642 vertices) runs
     `strains` strains without an ERROR: values grow by `factor` from `start` until a run fails
@@ -282,13 +284,13 @@ def stability_sweep(lmp, scratch, stencils, var, fixed, start, strains, factor=2
         def trial(v):
             ca, re = (v, fixed) if var == "ca" else (fixed, v)
             p = capsule.parameters(4.0, ca, re)
-            work = os.path.join(scratch, f"stab_{st}_{var}{v:.4g}_{fixed:g}")
-            r, err, reached, cpu = attempt(lmp, work, p, strains, ibm=ibm)
+            work = os.path.join(scratch, f"stab_{st}_{var}{v:.4g}_{fixed:g}" + (f"_lam{lam:g}" if lam != 1 else ""))
+            r, err, reached, cpu = attempt(lmp, work, p, strains, ibm=ibm, lam=lam)
             ok = r is not None
             mach = p["gdot"] * 16 * 3 ** 0.5    # the box edge's speed over the lattice sound speed
             row = dict(stencil=st, var=var, value=v, fixed=fixed, ok=int(ok), strains=reached,
-                       stiffness=p["gs"] / capsule.MU, mach=mach, error=err)
-            _upsert(CSV_STAB, FIELDS_STAB, ("stencil", "var", "value", "fixed"), row)
+                       stiffness=p["gs"] / capsule.MU, mach=mach, error=err, lam=lam)
+            _upsert(CSV_STAB, FIELDS_STAB, ("stencil", "var", "value", "fixed", "lam"), row)
             print(f"stencil {st}: {var} = {v:.4g} ({'Re' if var == 'ca' else 'Ca'} {fixed:g}, G_s dt/(mu dx) = "
                   f"{row['stiffness']:.3g}, Mach {mach:.3f}): {'ok' if ok else 'FAILED at strain %.2f: %s' % (reached, err)}",
                   flush=True)
@@ -490,7 +492,7 @@ def main():
     if a.plot_only:
         plot_every() if a.every else plot()
         return
-    if a.lam is not None:
+    if a.lam is not None and not a.stability:
         lambda_sweep(a.lmp, a.scratch, a.lam, a.ca, a.a, a.re, a.strains, a.ks)
         plot()
         return
@@ -500,7 +502,7 @@ def main():
         return
     if a.stability:
         stability_sweep(a.lmp, a.scratch, a.stencils, a.stability, a.fixed, a.start, a.strains,
-                        factor=a.factor, cap=a.cap)
+                        factor=a.factor, cap=a.cap, lam=a.lam if a.lam is not None else 1.0)
         return
     if a.every:
         ca = a.ca[0] if a.ca != ap.get_default("ca") else 0.025
