@@ -75,15 +75,16 @@ def parameters(gdot, strains, nodes=(24, 20, 16), dx=0.8, re_p=0.1, nv=162, ever
                 steps_per_strain=p["steps_per_strain"])
 
 
-def run(lmp, workdir, mol, p, theta0="reference", lam=5.0, name="rbc", np_=1, vtk=None, timeout=None):
+def run(lmp, workdir, mol, p, theta0="reference", lam=5.0, name="rbc", np_=1, vtk=None, timeout=None, drag="none"):
     """Run the scene; returns the thermo columns and the dump's frames. vtk = (N, prefix) writes
-    the fluid's .vti and the membrane's .vtp every N steps."""
+    the fluid's .vti and the membrane's .vtp every N steps. drag: fix bloodlb/ibm's keyword (none:
+    the vertices move with the fluid; auto: friction coupling, doc/fix_bloodlb_ibm.rst)."""
     os.makedirs(workdir, exist_ok=True)
     inp = os.path.join(HERE, "in.rbc_shear")
     var = dict(mol=os.path.abspath(mol), nx=p["nodes"][0], ny=p["nodes"][1], nz=p["nodes"][2],
                dx=repr(p["dx"]), dt=repr(p["dt"]), visc=MU, rho=repr(p["rho"]), erate=repr(p["erate"]),
                steps=p["steps"], every=p["every"], dump=f"dump.{name}", theta0=theta0, lam=lam,
-               vtk=(f"vtk {vtk[0]} {vtk[1]}" if vtk else ""), **MEMBRANE)
+               vtk=(f"vtk {vtk[0]} {vtk[1]}" if vtk else ""), drag=drag, **MEMBRANE)
     log = os.path.join(workdir, f"log.{name}")
     script = inp
     if vtk:    # the membrane's VTK beside the fluid's: one more dump, in a copy of the input

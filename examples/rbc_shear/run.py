@@ -54,9 +54,10 @@ def classify(a):
     return "intermediate"
 
 
-def case(lmp, mol, scratch, gdot, theta0, lam, strains, nv, dx, re_p=0.1, vtk=False, reanalyse=False, seed=1):
+def case(lmp, mol, scratch, gdot, theta0, lam, strains, nv, dx, re_p=0.1, vtk=False, reanalyse=False, seed=1, drag="none"):
     p = rbc.parameters(gdot, strains, nv=nv, dx=dx, re_p=re_p)
-    name = f"g{gdot:g}_{theta0}_l{lam:g}_nv{nv}_dx{dx:g}_re{re_p:g}_s{strains:g}" + (f"_seed{seed}" if seed != 1 else "") + ("_vtk" if vtk else "")
+    name = f"g{gdot:g}_{theta0}_l{lam:g}_nv{nv}_dx{dx:g}_re{re_p:g}_s{strains:g}" + (f"_seed{seed}" if seed != 1 else "") + ("_vtk" if vtk else "") \
+        + (f"_drag{drag}" if drag != "none" else "")
     work = os.path.join(scratch, name)
     try:
         if reanalyse:
@@ -65,26 +66,26 @@ def case(lmp, mol, scratch, gdot, theta0, lam, strains, nv, dx, re_p=0.1, vtk=Fa
                     raise RuntimeError("stopped")
             r = rbc.load(work)
         else:
-            r = rbc.run(lmp, work, mol, p, theta0=theta0, lam=lam,
+            r = rbc.run(lmp, work, mol, p, theta0=theta0, lam=lam, drag=drag,
                         vtk=(int(round(p["steps_per_strain"])), os.path.join(scratch, "vtk", "rbc")) if vtk else None)
     except RuntimeError:    # a run stopped by an instability check: its ERROR line, and the row says so
         with open(os.path.join(work, "log.rbc")) as f:
             err = [l.strip() for l in f if l.startswith("ERROR")]
         print(f"gdot {gdot:g} theta0 {theta0} lambda {lam:g}: {err[0] if err else 'failed'}", flush=True)
         nan = float("nan")
-        return dict(nv=nv, dx=dx, lam=lam, theta0=theta0, gdot=gdot, ca=p["ca"], regime="stopped",
+        return dict(nv=nv, dx=dx, lam=lam, theta0=theta0, gdot=gdot, ca=p["ca"], regime="stopped", drag=drag,
                     f_over_gdot=nan, ks_over_gdot=nan, body_over_gdot=nan, jeffery_over_gdot=nan,
                     theta_mean=nan, theta_range=nan, ab=nan, dV=nan, wall=nan)
     with open(r["log"]) as f:    # LAMMPS's own Loop time, the same whether rerun or reanalysed
         wall = float([l for l in f if l.startswith("Loop time")][-1].split()[3])
     if (float(gdot), theta0, float(lam)) in KEEP and nv == 162 and re_p == 0.1 and strains == 30.0 and not vtk \
-            and not reanalyse:
+            and not reanalyse and drag == "none":
         stamp = datetime.date.today().strftime("%d%b%y")
         shutil.copy(r["log"], os.path.join(here, f"log.{stamp}.rbc_shear_g{gdot:g}_{theta0}.g++.1"))
     a = rbc.analyse(r, p)
     regime = classify(a)
     ks = a["ks_over_gdot"] if regime == "tank-treading" else np.nan
-    return dict(nv=nv, dx=dx, lam=lam, theta0=theta0, gdot=gdot, ca=p["ca"], regime=regime,
+    return dict(nv=nv, dx=dx, lam=lam, theta0=theta0, gdot=gdot, ca=p["ca"], regime=regime, drag=drag,
                 f_over_gdot=a["f_over_gdot"], ks_over_gdot=ks,
                 body_over_gdot=a["halfturn_over_gdot"] if regime == "tumbling" else a["body_over_gdot"],
                 jeffery_over_gdot=rbc.jeffery_rate(a["ab"], 1.0, 1.0), theta_mean=a["theta_mean"],
@@ -172,6 +173,7 @@ def main():
     ap.add_argument("--vtk", action="store_true")
     ap.add_argument("--plot-only", action="store_true")
     ap.add_argument("--reanalyse", action="store_true", help="read the runs in --scratch again, do not rerun")
+    ap.add_argument("--drag", default="none", help="fix bloodlb/ibm's drag: none (the sweep's) or auto")
     a = ap.parse_args()
     if a.plot_only:
         plot()
@@ -182,7 +184,8 @@ def main():
         show([case(a.lmp, mol, a.scratch, 1000.0, "sphere", 5.0, a.strains, a.nv, a.dx, a.re_p, vtk=True)])
         print("VTK files in", os.path.join(a.scratch, "vtk"))
         return
-    sweep = a.gdot is None and a.lam is None and a.nv == 162 and a.dx == 0.8 and a.re_p == 0.1 and a.seed == 1
+    sweep = a.gdot is None and a.lam is None and a.nv == 162 and a.dx == 0.8 and a.re_p == 0.1 and a.seed == 1 \
+        and a.drag == "none"
     if sweep:
         cases = [(g, th, 5.0) for th in a.theta0 for g in GDOTS] + [(g, th, 1.0) for th in a.theta0 for g in LAM1]
     else:
@@ -190,7 +193,7 @@ def main():
     rows = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
         futs = [ex.submit(case, a.lmp, mol, a.scratch, g, th, lam, a.strains, a.nv, a.dx, a.re_p,
-                          reanalyse=a.reanalyse, seed=a.seed) for g, th, lam in cases]
+                          reanalyse=a.reanalyse, seed=a.seed, drag=a.drag) for g, th, lam in cases]
         for fu in futs:
             rows.append(fu.result())
             show(rows[-1:])

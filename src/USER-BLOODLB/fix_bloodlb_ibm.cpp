@@ -60,8 +60,12 @@ FixBloodlbIBM::FixBloodlbIBM(LAMMPS *lmp, int narg, char **arg) :
       kernel_ = (bloodlb::coupling::Kernel) p.choice(key, val, {"2", "3", "4", "cos"});
     else if (strcmp(key, "every") == 0)
       every_ = p.integer(key, val, 1);
-    else
-      p.unknown(key, {"fluid", "maxmove", "stencil", "every"});
+    else if (strcmp(key, "drag") == 0) {
+      if (strcmp(val, "auto") == 0) drag_ = -1.0;
+      else if (strcmp(val, "none") == 0) drag_ = 0.0;
+      else drag_ = p.real(key, val, positive(), "(a vertex's friction coefficient with the fluid, auto or none)");
+    } else
+      p.unknown(key, {"fluid", "maxmove", "stencil", "every", "drag"});
   }
   if (fluid_id_.empty()) error->all(FLERR, "Fix bloodlb/ibm: missing 'fluid <fix-ID>' of a fix bloodlb/fluid");
   if (every_ > 1) {
@@ -99,6 +103,9 @@ void FixBloodlbIBM::init()
   // halo for the stencil of vertices up to half the skin beyond their sub-domain
   fluid_->request_velocity_field(bloodlb::coupling::kernel_halo(kernel_), "Fix bloodlb/ibm");
   fluid_->request_force_field("Fix bloodlb/ibm");
+  if (drag_ < 0.0 && (!atom->x0_flag || atom->molecular != Atom::MOLECULAR))
+    error->all(FLERR, "Fix bloodlb/ibm: drag auto takes each vertex's friction from its bonds' rest lengths: "
+                      "use atom_style bloodlb/membrane (bonds and reference positions x0), or give drag a value");
   if (every_ > 1)
     for (int k = 0; k < modify->nfix; ++k) {
       const auto *o = dynamic_cast<const FixBloodlbIBM *>(modify->fix[k]);
@@ -193,6 +200,8 @@ void FixBloodlbIBM::check_vertices(double **f)
       kind = OUTSIDE;
     else {
       ufield.interpolate(st, u);
+      if (drag_ != 0.0 && zeta_[i] > 0.0)    // friction coupling: the vertex slips by f / zeta
+        for (int d = 0; d < 3; ++d) u[d] += f[i][d] / zeta_[i];
       const double move = dt * std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
       if (!std::isfinite(move))
         kind = MOVE;    // a non-finite fluid velocity: the fluid fix reports its node itself
@@ -269,6 +278,7 @@ void FixBloodlbIBM::initial_integrate(int /*vflag*/)
     }
     f = held_;
   }
+  if (drag_ != 0.0) vertex_drag();
   check_vertices(f);
   const double dt = update->dt;
   bloodlb::HaloField &ffield = fluid_->force_field();
@@ -282,6 +292,43 @@ void FixBloodlbIBM::initial_integrate(int /*vflag*/)
       x[i][d] += u[d] * dt;
     }
   }
+}
+
+// The friction of each vertex with the fluid (keyword drag): zeta_i, or with drag auto
+// 2 sqrt(3) pi mu l_i, l_i the mean rest length (x0) of i's bonds. Zero for a vertex with no
+// bonds (drag auto): it follows the fluid.
+void FixBloodlbIBM::vertex_drag()
+{
+  const int nlocal = atom->nlocal;
+  if (zeta_.size() < (std::size_t) nlocal) zeta_.resize(nlocal);
+  const double mu = fluid_->viscosity();
+  int **nspecial = atom->nspecial;
+  tagint **special = atom->special;
+  double **x0 = atom->x0;
+  int missing = 0;
+  for (int i = 0; i < nlocal; ++i) {
+    zeta_[i] = drag_;
+    if (drag_ > 0.0 || !(atom->mask[i] & groupbit)) continue;
+    const int n = nspecial ? nspecial[i][0] : 0;
+    double lsum = 0.0;
+    for (int k = 0; k < n; ++k) {
+      int j = atom->map(special[i][k]);
+      if (j < 0) {
+        missing = 1;
+        continue;
+      }
+      j = domain->closest_image(i, j);
+      double d2 = 0.0;
+      for (int d = 0; d < 3; ++d) d2 += (x0[i][d] - x0[j][d]) * (x0[i][d] - x0[j][d]);
+      lsum += std::sqrt(d2);
+    }
+    zeta_[i] = n > 0 ? 2.0 * std::sqrt(3.0) * M_PI * mu * lsum / n : 0.0;
+  }
+  int any = 0;
+  MPI_Allreduce(&missing, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any)
+    error->all(FLERR, "Fix bloodlb/ibm: drag auto needs the bonded neighbours of every vertex on its rank at "
+                      "step {} (increase comm_modify cutoff)", update->ntimestep);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -53,6 +53,11 @@ class FixBloodlbIBM : public Fix {
   class FixBloodlbFluid *fluid_;
   double maxmove_;    // largest displacement per step, in lattice spacings
   bloodlb::coupling::Kernel kernel_ = bloodlb::coupling::Kernel::TRILINEAR;
+  // keyword drag: 0 none (the vertices move with the fluid), > 0 one friction coefficient zeta,
+  // < 0 auto (per vertex from its rest edge lengths); the vertex moves with u + f / zeta
+  double drag_ = 0.0;
+  std::vector<double> zeta_;
+  void vertex_drag();
   int every_;          // membrane forces computed on the steps that are multiples of every_
   double **held_;      // per local atom (every_ > 1): the force of the last such step
   int have_held_;      // held_ holds a sample (taken in a run, or read from a restart)

@@ -109,6 +109,7 @@ STYLES = [
         ("maxmove", [("0.2", "frac1", "maxmove")]),
         ("stencil", [("cos", "word", "stencil")]),
         ("every", [("5", "int1", "every")]),
+        ("drag", [("auto", "pos", "drag")]),
     ], {"fluid"}, None),
     ("fix bloodlb/contrast", IBM_SCENE, "fix ct all bloodlb/contrast", [
         ("fluid", [("fl", "id", "fluid")]),
