@@ -304,6 +304,11 @@ void FixBloodlbCell::check_cells()
 {
   const char *fix_it = "reduce the timestep, the shear rate (capillary number) or the load, or "
                        "raise the membrane moduli (mu0, kd, kc; kv for the volume)";
+  // cells in flow fold slowly where their vertices are held to the kernel-filtered fluid
+  // velocity, whatever the timestep (doc/cells_validation.rst): friction coupling comes first
+  const char *fold_fix = "in flow, couple the vertices by friction (fix bloodlb/ibm drag auto) if they "
+                         "are not; else lower the shear rate (capillary number) or the load, or raise "
+                         "the membrane moduli (kd, kc, mu0), or reduce the timestep";
   if (vlimit_ > 0.0) {
     int worst = 0;
     double dev = 0.0;
@@ -370,7 +375,7 @@ void FixBloodlbCell::check_cells()
   error->all(FLERR, "Fix bloodlb/cell: cell (molecule) {} has an inverted triangle (atoms {} {} "
                     "{}: its normal is at {:.1f} degrees to its vertices' mean normal) at step {}: {}",
              who[0], who[1], who[2], who[3], std::acos(std::max(-1.0, glob.value)) * 180.0 / M_PI,
-             update->ntimestep, fix_it);
+             update->ntimestep, fold_fix);
 }
 
 int FixBloodlbCell::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
