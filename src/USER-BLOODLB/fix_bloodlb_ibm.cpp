@@ -63,7 +63,7 @@ FixBloodlbIBM::FixBloodlbIBM(LAMMPS *lmp, int narg, char **arg) :
     else if (strcmp(key, "drag") == 0) {
       if (strcmp(val, "auto") == 0) drag_ = -1.0;
       else if (strcmp(val, "none") == 0) drag_ = 0.0;
-      else drag_ = p.real(key, val, positive(), "(a vertex's friction coefficient with the fluid, auto or none)");
+      else drag_ = p.real(key, val, positive(), "a vertex's friction coefficient with the fluid, or auto or none");
     } else
       p.unknown(key, {"fluid", "maxmove", "stencil", "every", "drag"});
   }

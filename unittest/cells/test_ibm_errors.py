@@ -28,7 +28,9 @@ cases = [
     ("maxmove_zero", IBM + "fluid fl maxmove 0\n", "'maxmove' expects a number in (0, 1] (as a fraction of the lattice spacing), got '0'"),
     ("maxmove_big", IBM + "fluid fl maxmove 1.5\n", "'maxmove' expects a number in (0, 1]"),
     ("maxmove_text", IBM + "fluid fl maxmove small\n", "'maxmove' expects a number in (0, 1]"),
-    ("unknown_keyword", IBM + "fluid fl colour red\n", "unknown keyword 'colour' (expected fluid, maxmove, stencil or every)"),
+    ("unknown_keyword", IBM + "fluid fl colour red\n", "unknown keyword 'colour' (expected fluid, maxmove, stencil, every or drag)"),
+    ("drag_zero", IBM + "fluid fl drag 0\n", "'drag' expects"),
+    ("drag_word", IBM + "fluid fl drag fast\n", "got 'fast'"),
     ("fluid_missing", IBM + "fluid nope\nrun 1\n", "fluid fix 'nope' does not exist"),
     ("fluid_wrong_style", IBM + "fluid cell\nrun 1\n", "fix 'cell' is a bloodlb/cell, not a bloodlb/fluid"),
     ("second_integrator", IBM + "fluid fl\nfix nve all nve\nrun 1\n",
@@ -44,6 +46,11 @@ cases = [
 ]
 for name, body, expect in cases:
     ck.error(a.lmp, a.workdir, base() + body, name, expect)
+# drag auto takes the friction from the bonds' rest lengths: point particles have none
+ck.error(a.lmp, a.workdir, "units micro\natom_style atomic\nregion box block 0 8 0 8 0 8\ncreate_box 1 box\n"
+         "create_atoms 1 single 4 4 4\nmass 1 1.0\ntimestep 0.01\n"
+         "fix fl all bloodlb/fluid dx 0.5 viscosity 1.2 density 1.0\n" + IBM + "fluid fl drag auto\nrun 1\n",
+         "drag_auto_no_bonds", "drag auto takes each vertex's friction from its bonds' rest lengths")
 
 # instabilities, on 2 ranks split along y (the cell lies across the split)
 unstable = [
