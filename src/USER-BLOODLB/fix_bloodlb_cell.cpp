@@ -306,9 +306,10 @@ void FixBloodlbCell::check_cells()
                        "raise the membrane moduli (mu0, kd, kc; kv for the volume)";
   // cells in flow fold slowly where their vertices are held to the kernel-filtered fluid
   // velocity, whatever the timestep (doc/cells_validation.rst): friction coupling comes first
-  const char *fold_fix = "in flow, couple the vertices by friction (fix bloodlb/ibm drag auto) if they "
-                         "are not; else lower the shear rate (capillary number) or the load, or raise "
-                         "the membrane moduli (kd, kc, mu0), or reduce the timestep";
+  const char *fold_fix = "in flow, coupling the vertices by friction (fix bloodlb/ibm drag auto) stops "
+                         "the slow fold of vertices held to the fluid (doc/cells_validation.rst); "
+                         "otherwise lower the shear rate (capillary number) or the load, raise the "
+                         "membrane moduli (kd, kc, mu0), or reduce the timestep";
   if (vlimit_ > 0.0) {
     int worst = 0;
     double dev = 0.0;
