@@ -7,7 +7,9 @@
        spread into the fluid with the trilinear weights of the interpolation (its adjoint), and
        acts in this step's collision (Guo forcing, in fix bloodlb/fluid's end_of_step);
      - the vertex moves with the fluid velocity interpolated at it, x += u(x) dt, where u is the
-       fluid's velocity field of the current state, u = (sum f c + F/2)/rho.
+       fluid's velocity field of the current state, u = (sum f c + F/2)/rho; with drag, by
+       (u + f/zeta) dt: the kernel filters out the fluid's response to mesh-scale forces, and
+       the friction lets the mesh relax at that scale (doc/cells_validation.rst).
    The weights of a point sum to one, so the fluid receives exactly the sum of the vertex forces:
    internal membrane forces put no momentum into it.
 
@@ -386,5 +388,6 @@ int FixBloodlbIBM::maxsize_restart()
 double FixBloodlbIBM::memory_usage()
 {
   return (every_ > 1 ? 3.0 * atom->nmax * sizeof(double) : 0.0) +
-         stencil_.capacity() * sizeof(bloodlb::coupling::AxisStencil) + u_.capacity() * sizeof(double);
+         stencil_.capacity() * sizeof(bloodlb::coupling::AxisStencil) +
+         (u_.capacity() + zeta_.capacity()) * sizeof(double);
 }
