@@ -14,6 +14,7 @@
 #include "pair.h"
 #include "update.h"
 
+#include "morse_surface.h"
 #include "vec3.h"
 
 #include <algorithm>
@@ -113,7 +114,7 @@ void BloodlbSurface::build(int mgroupbit, const std::string &mgroup_id, double l
   img_build_ = -1;
 }
 
-void BloodlbSurface::check_cutoff(double cut)
+void BloodlbSurface::check_cutoff(double cut, double search_skin)
 {
   const double skin = neighbor->skin;
   const std::string what = cutname_ + " + lmax + skin";
@@ -132,9 +133,11 @@ void BloodlbSurface::check_cutoff(double cut)
                                                     (h[5] * h[3] - h[1] * h[4]) * (h[5] * h[3] - h[1] * h[4])),
                      h[1] * h[2] / std::sqrt(h[2] * h[2] + h[3] * h[3]), h[2]});
   }
-  if (2.0 * cut >= wmin)
-    error->all(FLERR, "{}: the box ({:.6g} between opposite faces) must be wider than twice {} = {:.6g}", who_, wmin,
-               what, cut);
+  // the lists of refresh() reach search_skin farther
+  const double wcut = cut + search_skin;
+  if (2.0 * wcut >= wmin)
+    error->all(FLERR, "{}: the box ({:.6g} between opposite faces) must be wider than twice {} + search skin = "
+                      "{:.6g}", who_, wmin, what, wcut);
 }
 
 void BloodlbSurface::check_edges()
@@ -436,6 +439,60 @@ int BloodlbSurface::near(int i, bool other_cells)
   return (int) cand_.size();
 }
 
+bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool other_cells)
+{
+  double **x = atom->x;
+  bool fresh = list_build_ != neighbor->ncalls || cutoff != list_cut_ || skin != list_skin_ ||
+      groupbit != list_group_ || other_cells != list_other_;
+  if (!fresh) {
+    // the largest displacement since the build, against skin/2 (a NaN rebuilds, and fails there)
+    const double lim = 0.25 * skin * skin;
+    const double *xb = xbuild_.data();
+    for (std::size_t k = 0; k < track_.size() && !fresh; ++k, xb += 3) {
+      const double *xj = x[track_[k]];
+      const double dx = xj[0] - xb[0], dy = xj[1] - xb[1], dz = xj[2] - xb[2];
+      fresh = !(dx * dx + dy * dy + dz * dz <= lim);
+    }
+  }
+  if (!fresh) return false;
+
+  const tagint *molecule = atom->molecule;
+  const double reach = cutoff + skin;
+  bin(reach);
+  lpt_.clear();
+  lbeg_.assign(1, 0);
+  lcor_.clear();
+  for (const int i : in_bin_order(groupbit)) {
+    const int n = near(i, other_cells);
+    const std::size_t before = lcor_.size();
+    for (int q = 0; q < n; ++q) {
+      const int *v = &ctri_[3 * (std::size_t) q];
+      if (other_cells && molecule[v[0]] == molecule[i]) continue;
+      if (!(bloodlb::morse::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]).d < reach)) continue;
+      lcor_.insert(lcor_.end(), v, v + 3);
+    }
+    if (lcor_.size() == before) continue;
+    lpt_.push_back(i);
+    lbeg_.push_back((int) (lcor_.size() / 3));
+  }
+  const int nall = atom->nlocal + atom->nghost;
+  const int *mask = atom->mask;
+  track_.clear();
+  xbuild_.clear();
+  for (int j = 0; j < nall; ++j)
+    if (mask[j] & (mgroupbit_ | groupbit)) {
+      track_.push_back(j);
+      xbuild_.insert(xbuild_.end(), x[j], x[j] + 3);
+    }
+  list_build_ = neighbor->ncalls;
+  list_cut_ = cutoff;
+  list_skin_ = skin;
+  list_group_ = groupbit;
+  list_other_ = other_cells;
+  list_builds++;
+  return true;
+}
+
 void BloodlbSurface::zero_forces()
 {
   if (atom->nmax > nmax_) {
@@ -503,5 +560,7 @@ double BloodlbSurface::memory_usage() const
   return 3.0 * nmax_ * sizeof(double) + tri.capacity() * sizeof(tagint) +
       (inc.capacity() + inc_off.capacity() + 2 * vstamp_.capacity() + img_.capacity() + 2 * img_beg_.capacity() + 2 * bimg_.capacity() +
        bstart_.capacity() + 3 * bj_.capacity()) * sizeof(int) +
-      bx_.capacity() * sizeof(double) + (bmol_.capacity() + btag_.capacity() + bone_.capacity()) * sizeof(tagint);
+      (bx_.capacity() + xbuild_.capacity()) * sizeof(double) +
+      (lpt_.capacity() + lbeg_.capacity() + lcor_.capacity() + track_.capacity()) * sizeof(int) +
+      (bmol_.capacity() + btag_.capacity() + bone_.capacity()) * sizeof(tagint);
 }

@@ -43,8 +43,8 @@ class BloodlbSurface : protected Pointers {
   // identical on every rank, their incidence, and lmax (given, or 1.5 times the longest rest edge)
   void build(int mgroupbit, const std::string &mgroup_id, double lmax_user);
   // the reach of the search until the next re-neighbouring, cut = cutoff + lmax + skin, against
-  // the ghost cutoff and the box width
-  void check_cutoff(double cut);
+  // the ghost cutoff, and cut + search_skin (refresh's) against the box width
+  void check_cutoff(double cut, double search_skin);
   // the search assumes no edge is longer than lmax: check the triangles of owned atoms, and
   // set ledge, the longest edge of any triangle now (over all ranks)
   void check_edges();
@@ -62,6 +62,21 @@ class BloodlbSurface : protected Pointers {
   const std::vector<int> &in_bin_order(int groupbit);
   const std::vector<int> &candidates() const { return cand_; }
   const std::vector<int> &candidate_vertices() const { return ctri_; }    // 3 local indices each
+
+  // Candidate lists kept between steps (a Verlet skin on the triangles): refresh() gives each
+  // owned point of groupbit the triangles within cutoff + skin of it (by exact point-triangle
+  // distance; other_cells: of molecules other than the point's), in bin order, and keeps them
+  // while no point or membrane atom has moved more than skin/2 since (a point-triangle distance
+  // changes by at most twice the largest displacement, so every triangle now within the cutoff
+  // is in the list, and with it every triangle sharing its closest feature) and LAMMPS has not
+  // re-neighboured (local indices change). Call after check_edges. True if made afresh.
+  bool refresh(double cutoff, double skin, int groupbit, bool other_cells);
+  void invalidate() { list_build_ = -1; }    // made afresh at the next refresh
+  int list_points() const { return (int) lpt_.size(); }
+  int list_point(int k) const { return lpt_[k]; }
+  int list_size(int k) const { return lbeg_[k + 1] - lbeg_[k]; }
+  const int *list_vertices(int k) const { return lcor_.data() + 3 * (std::size_t) lbeg_[k]; }
+  bigint list_builds = 0;    // lists made since the fix's setup
 
   // forces on owned and ghost atoms: zero before the loop, reverse-communicate, add to atom->f
   void zero_forces();
@@ -97,6 +112,14 @@ class BloodlbSurface : protected Pointers {
   std::vector<tagint> bmol_, btag_, bone_;
   int bin_of(const double *x) const;
   bigint own_build_;        // neighbor->ncalls own_ was made for
+  // refresh(): per listed point its triangles' corners (3 local indices each, from lbeg_), and
+  // the positions of the tracked atoms (points and membrane atoms, owned and ghost) at the build
+  std::vector<int> lpt_, lbeg_, lcor_, track_;
+  std::vector<double> xbuild_;
+  bigint list_build_ = -1;
+  double list_cut_ = -1.0, list_skin_ = -1.0;
+  int list_group_ = 0;
+  bool list_other_ = false;
   int stamp_;
 };
 

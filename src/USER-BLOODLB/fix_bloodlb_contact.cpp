@@ -59,22 +59,24 @@ FixBloodlbContact::FixBloodlbContact(LAMMPS *lmp, int narg, char **arg) :
       rc_user_ = p.real(key, val, positive());
     } else if (key == "lmax") {
       lmax_user_ = p.real(key, val, positive());
+    } else if (key == "skin") {
+      skin_user_ = p.real(key, val, nonnegative());
     } else
-      p.unknown(arg[iarg], {"strength", "range", "cutoff", "lmax"});
+      p.unknown(arg[iarg], {"strength", "range", "cutoff", "lmax", "skin"});
   }
   if (eps_ < 0.0) p.fail("missing 'strength <energy>'");
 
   scalar_flag = 1;    // the energy
   extscalar = 1;
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 4;
   extvector = 0;
   global_freq = 1;
   energy_global_flag = 1;
   virial_global_flag = 1;
   thermo_virial = 1;
   comm_reverse = 3;
-  for (int k = 0; k < 3; ++k) stats_[k] = reduced_[k] = 0.0;
+  for (int k = 0; k < 4; ++k) stats_[k] = reduced_[k] = 0.0;
   surf_ = new BloodlbSurface(lmp, "Fix bloodlb/contact", "cutoff");
 }
 
@@ -106,10 +108,11 @@ void FixBloodlbContact::init()
                         "fix bloodlb/fluid)");
   }
   rc_ = rc_user_ > 0.0 ? rc_user_ : delta_;
+  skin_ = skin_user_ >= 0.0 ? skin_user_ : SKIN_DEFAULT * rc_;
 
   surf_->build(groupbit, group->names[igroup], lmax_user_);
   const double cut = rc_ + surf_->lmax + neighbor->skin;
-  surf_->check_cutoff(cut);
+  surf_->check_cutoff(cut, skin_);
   hold_ = FixBloodlbIBM::holder(lmp);
 }
 
@@ -117,12 +120,17 @@ void FixBloodlbContact::setup(int vflag)
 {
   if (comm->me == 0)
     utils::logmesg(lmp, "Fix bloodlb/contact: {} triangles, range {:.6g}, cutoff {:.6g}, neighbour cutoff "
-                        "cutoff + lmax = {:.6g} + {:.6g}\n", surf_->tri.size() / 3, delta_, rc_, rc_, surf_->lmax);
+                        "cutoff + lmax = {:.6g} + {:.6g}, search skin {:.6g}\n", surf_->tri.size() / 3, delta_, rc_,
+                   rc_, surf_->lmax, skin_);
+  surf_->invalidate();
+  surf_->list_builds = 0;
   compute(vflag);
 }
 
 void FixBloodlbContact::min_setup(int vflag)
 {
+  surf_->invalidate();
+  surf_->list_builds = 0;
   compute(vflag);
 }
 
@@ -154,38 +162,30 @@ void FixBloodlbContact::compute(int vflag)
   double ncontact = 0.0, smin = rc_, ninside = 0.0;
   energy_reduced_ = stats_reduced_ = false;
 
-  struct Contact {
-    tagint cell;
-    int t;
-    ms::Closest c;
-    int v[3];
-  };
-  std::vector<Contact> best;
-  best.reserve(8);
-  surf_->bin(rc_);
-  for (const int i : surf_->in_bin_order(groupbit)) {
-    if (surf_->near(i, true) == 0) continue;
-    const std::vector<int> &cand = surf_->candidates();
-    const std::vector<int> &ctri = surf_->candidate_vertices();
+  best_.clear();
+  surf_->refresh(rc_, skin_, groupbit, true);
+  for (int k = 0; k < surf_->list_points(); ++k) {
+    const int i = surf_->list_point(k), nt = surf_->list_size(k);
+    const int *ctri = surf_->list_vertices(k);
     const tagint own = molecule[i];
 
-    // the closest triangle of each other cell (ascending triangle index breaks ties)
-    best.clear();
-    for (std::size_t q = 0; q < cand.size(); ++q) {
-      const int t = cand[q], *v = &ctri[3 * q];
-      const tagint cell = molecule[v[0]];
-      if (cell == own) continue;    // no self-contact within a cell
+    // the closest triangle of each other cell (the list holds only those, in ascending
+    // triangle index, which breaks ties)
+    best_.clear();
+    for (int q = 0; q < nt; ++q) {
+      const int *v = ctri + 3 * q;
       const ms::Closest c = ms::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]);
       if (c.d >= rc_) continue;
-      auto it = std::find_if(best.begin(), best.end(), [cell](const Contact &b) { return b.cell == cell; });
-      if (it == best.end()) best.push_back({cell, t, c, {v[0], v[1], v[2]}});
-      else if (c.d < it->c.d) *it = {cell, t, c, {v[0], v[1], v[2]}};
+      const tagint cell = molecule[v[0]];
+      auto it = std::find_if(best_.begin(), best_.end(), [cell](const Contact &b) { return b.cell == cell; });
+      if (it == best_.end()) best_.push_back({cell, c, {v[0], v[1], v[2]}});
+      else if (c.d < it->c.d) *it = {cell, c, {v[0], v[1], v[2]}};
     }
-    std::sort(best.begin(), best.end(), [](const Contact &a, const Contact &b) { return a.cell < b.cell; });
+    std::sort(best_.begin(), best_.end(), [](const Contact &a, const Contact &b) { return a.cell < b.cell; });
 
-    for (const Contact &b : best) {
+    for (const Contact &b : best_) {
       // signed: a vertex that went through the other membrane is pushed back out, not further in
-      const double sign = ms::pseudo_normal_sign(x[i], b.c, b.v, (int) cand.size(), ctri.data(), x);
+      const double sign = ms::pseudo_normal_sign(x[i], b.c, b.v, nt, ctri, x);
       const double s = sign * b.c.d;
       const double fr = ms::contact_force(pot, s);
       energy_ += ms::contact_energy(pot, s);
@@ -212,6 +212,7 @@ void FixBloodlbContact::compute(int vflag)
   stats_[0] = ncontact;
   stats_[1] = smin;
   stats_[2] = ninside;
+  stats_[3] = (double) surf_->list_builds;
   comm->reverse_comm_fix(this);
   surf_->add_forces();
 }
@@ -226,13 +227,15 @@ double FixBloodlbContact::compute_scalar()
 }
 
 // 1: vertex-cell contacts (signed distance < cutoff); 2: smallest signed distance (the cutoff if
-// none, < 0 for a vertex inside another cell); 3: contacts of vertices inside another cell
+// none, < 0 for a vertex inside another cell); 3: contacts of vertices inside another cell;
+// 4: candidate lists made since setup (largest over the ranks)
 double FixBloodlbContact::compute_vector(int n)
 {
   if (!stats_reduced_) {
     MPI_Allreduce(&stats_[0], &reduced_[0], 1, MPI_DOUBLE, MPI_SUM, world);
     MPI_Allreduce(&stats_[1], &reduced_[1], 1, MPI_DOUBLE, MPI_MIN, world);
     MPI_Allreduce(&stats_[2], &reduced_[2], 1, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(&stats_[3], &reduced_[3], 1, MPI_DOUBLE, MPI_MAX, world);
     stats_reduced_ = true;
   }
   return reduced_[n];

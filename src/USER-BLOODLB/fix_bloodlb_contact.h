@@ -14,6 +14,10 @@ FixStyle(bloodlb/contact,FixBloodlbContact);
 
 #include "fix.h"
 
+#include "morse_surface.h"
+
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixBloodlbContact : public Fix {
@@ -34,8 +38,17 @@ class FixBloodlbContact : public Fix {
 
  private:
   double eps_, delta_user_, delta_, rc_user_, rc_, lmax_user_;
+  // the candidate lists' skin (refresh); default SKIN_DEFAULT times the cutoff
+  double skin_user_ = -1.0, skin_ = 0.0;
+  static constexpr double SKIN_DEFAULT = 0.5;
   class BloodlbSurface *surf_;
-  double energy_, reduced_energy_, stats_[3], reduced_[3];
+  double energy_, reduced_energy_, stats_[4], reduced_[4];
+  struct Contact {
+    tagint cell;
+    bloodlb::morse::Closest c;
+    int v[3];
+  };
+  std::vector<Contact> best_;    // per vertex: the closest triangle of each other cell in range
   bool energy_reduced_, stats_reduced_, inside_warned_;
   const class FixBloodlbIBM *hold_ = nullptr;    // fix bloodlb/ibm every K: skip the held steps
   void compute(int vflag);

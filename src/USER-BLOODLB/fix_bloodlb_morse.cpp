@@ -73,6 +73,8 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
       morse_.r0 = p.real(key, val, positive());
     } else if (key == "lmax") {
       lmax_user_ = p.real(key, val, positive());
+    } else if (key == "skin") {
+      skin_user_ = p.real(key, val, nonnegative());
     } else if (key == "np") {
       np_id_ = val;
     } else if (key == "inside") {
@@ -80,7 +82,7 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
     } else if (key == "implicit") {
       implicit_ = p.choice(key, val, {"yes", "no"}) == 0;
     } else
-      p.unknown(arg[iarg], {"membrane", "De", "beta", "r0", "implicit", "np", "lmax", "inside"});
+      p.unknown(arg[iarg], {"membrane", "De", "beta", "r0", "implicit", "np", "lmax", "inside", "skin"});
   }
   if (mgroup_id_.empty()) p.fail("missing 'membrane <group-ID>'");
   if (morse_.De < 0.0) p.fail("missing 'De <energy>'");
@@ -92,14 +94,14 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;    // the energy
   extscalar = 1;
   vector_flag = 1;
-  size_vector = 6;
+  size_vector = 7;
   extvector = 0;
   global_freq = 1;
   energy_global_flag = 1;
   virial_global_flag = 1;
   thermo_virial = 1;
   comm_reverse = 3;
-  for (int k = 0; k < 6; ++k) stats_[k] = reduced_[k] = 0.0;
+  for (int k = 0; k < 7; ++k) stats_[k] = reduced_[k] = 0.0;
   dmin_run_ = morse_.r0;
   surf_ = new BloodlbSurface(lmp, "Fix bloodlb/morse", "r0");
 }
@@ -157,8 +159,9 @@ void FixBloodlbMorse::init()
   check_inside();
 
   // the ghost atoms must hold every vertex of a triangle within r0 until the next re-neighbouring
+  skin_ = skin_user_ >= 0.0 ? skin_user_ : SKIN_DEFAULT * morse_.r0;
   const double cut = morse_.r0 + surf_->lmax + neighbor->skin;
-  surf_->check_cutoff(cut);
+  surf_->check_cutoff(cut, skin_);
 }
 
 // No NP may start inside a cell: the Morse force only acts within r0 of the membrane, so an NP
@@ -324,15 +327,19 @@ void FixBloodlbMorse::setup(int vflag)
                       "dt * mobility * U''(0) = {:.4g} >= 2 makes the overdamped step unstable (use 'implicit yes' or "
                       "timestep < {:.4g})", update->dt, kappa0, 2.0 * update->dt / kappa0);
   if (comm->me == 0)
-    utils::logmesg(lmp, "Fix bloodlb/morse: {} triangles, neighbour cutoff r0 + lmax = {:.6g} + {:.6g}; "
-                        "stiffness dt * mobility * U''(r0) = {:.4g} ({})\n", surf_->tri.size() / 3, morse_.r0, surf_->lmax,
-                   kappa_, implicit_ ? "implicit: backward-Euler force" : "explicit");
+    utils::logmesg(lmp, "Fix bloodlb/morse: {} triangles, neighbour cutoff r0 + lmax = {:.6g} + {:.6g}, search "
+                        "skin {:.6g}; stiffness dt * mobility * U''(r0) = {:.4g} ({})\n", surf_->tri.size() / 3,
+                   morse_.r0, surf_->lmax, skin_, kappa_, implicit_ ? "implicit: backward-Euler force" : "explicit");
   dmin_run_ = morse_.r0;
+  surf_->invalidate();
+  surf_->list_builds = 0;
   compute(vflag, false);
 }
 
 void FixBloodlbMorse::min_setup(int vflag)
 {
+  surf_->invalidate();
+  surf_->list_builds = 0;
   compute(vflag, true);
 }
 
@@ -361,37 +368,29 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   double ncontact = 0.0, ninside = 0.0, dmin = morse_.r0, fmax = 0.0;
   energy_reduced_ = stats_reduced_ = false;
 
-  struct Contact {
-    tagint cell;
-    int t;
-    ms::Closest c;
-    int v[3];
-  };
-  std::vector<Contact> best;
-  surf_->bin(morse_.r0);
-  for (const int i : surf_->in_bin_order(groupbit)) {
-    if (surf_->near(i) == 0) continue;
-    const std::vector<int> &cand = surf_->candidates();
-    const std::vector<int> &ctri = surf_->candidate_vertices();
+  surf_->refresh(morse_.r0, skin_, groupbit, false);
+  for (int k = 0; k < surf_->list_points(); ++k) {
+    const int i = surf_->list_point(k), nt = surf_->list_size(k);
+    const int *ctri = surf_->list_vertices(k);
 
     // the closest triangle of each cell (ascending triangle index breaks ties: deterministic)
-    best.clear();
-    for (std::size_t q = 0; q < cand.size(); ++q) {
-      const int t = cand[q], *v = &ctri[3 * q];
+    best_.clear();
+    for (int q = 0; q < nt; ++q) {
+      const int *v = ctri + 3 * q;
       const ms::Closest c = ms::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]);
       if (c.d >= morse_.r0) continue;
       const tagint cell = molecule[v[0]];
-      auto it = std::find_if(best.begin(), best.end(), [cell](const Contact &b) { return b.cell == cell; });
-      if (it == best.end()) best.push_back({cell, t, c, {v[0], v[1], v[2]}});
-      else if (c.d < it->c.d) *it = {cell, t, c, {v[0], v[1], v[2]}};
+      auto it = std::find_if(best_.begin(), best_.end(), [cell](const Contact &b) { return b.cell == cell; });
+      if (it == best_.end()) best_.push_back({cell, c, {v[0], v[1], v[2]}});
+      else if (c.d < it->c.d) *it = {cell, c, {v[0], v[1], v[2]}};
     }
-    std::sort(best.begin(), best.end(), [](const Contact &a, const Contact &b) { return a.cell < b.cell; });
+    std::sort(best_.begin(), best_.end(), [](const Contact &a, const Contact &b) { return a.cell < b.cell; });
 
     const double lambda = (implicit_ && !minimize) ? dt * npfix_->mobility(i) : 0.0;
-    for (const Contact &b : best) {
+    for (const Contact &b : best_) {
       // signed distance: an NP inside the cell (sign -1) is pushed outwards, along -n, the
       // harder the deeper; all triangles sharing the closest feature are candidates (lmax)
-      const double sign = ms::pseudo_normal_sign(x[i], b.c, b.v, (int) cand.size(), ctri.data(), x);
+      const double sign = ms::pseudo_normal_sign(x[i], b.c, b.v, nt, ctri, x);
       const double sd = sign * b.c.d;
       const ms::Envelope e = ms::morse_envelope(morse_, sd, lambda);
       energy_ += e.energy;
@@ -433,6 +432,7 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   dmin_run_ = std::min(dmin_run_, dmin);
   stats_[4] = dmin_run_;
   stats_[5] = ninside;
+  stats_[6] = (double) surf_->list_builds;
 
   comm->reverse_comm_fix(this);
   surf_->add_forces();
@@ -450,7 +450,8 @@ double FixBloodlbMorse::compute_scalar()
 // 1: NP-cell contacts (signed distance < r0); 2: smallest such signed distance (r0 if none,
 // < 0 for an NP inside a cell); 3: largest contact force; 4: the stiffness ratio
 // dt * mobility * U''(r0) (> 2: explicit would be unstable); 5: smallest signed contact distance
-// since the run started; 6: contacts of NPs inside a cell (pushed outwards)
+// since the run started; 6: contacts of NPs inside a cell (pushed outwards); 7: candidate lists
+// made since setup (largest over the ranks)
 double FixBloodlbMorse::compute_vector(int n)
 {
   if (!stats_reduced_) {
@@ -460,6 +461,7 @@ double FixBloodlbMorse::compute_vector(int n)
     reduced_[3] = kappa_;
     MPI_Allreduce(&stats_[4], &reduced_[4], 1, MPI_DOUBLE, MPI_MIN, world);
     MPI_Allreduce(&stats_[5], &reduced_[5], 1, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(&stats_[6], &reduced_[6], 1, MPI_DOUBLE, MPI_MAX, world);
     stats_reduced_ = true;
   }
   return reduced_[n];

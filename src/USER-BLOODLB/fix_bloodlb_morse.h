@@ -44,12 +44,21 @@ class FixBloodlbMorse : public Fix {
   bool implicit_;
   bool move_inside_;    // 'inside move': NPs found inside a cell at init are moved out
   double lmax_user_;    // largest triangle edge the neighbour search allows (0: from x0)
+  // the candidate lists' skin (refresh); default SKIN_DEFAULT times r0
+  double skin_user_ = -1.0, skin_ = 0.0;
+  static constexpr double SKIN_DEFAULT = 0.5;
   class FixBloodlbNP *npfix_;
 
   class BloodlbSurface *surf_;    // the triangles, their search, the forces on their vertices
 
   // this rank's share of the outputs, reduced on demand
-  double energy_, reduced_energy_, stats_[6], reduced_[6];
+  double energy_, reduced_energy_, stats_[7], reduced_[7];
+  struct Contact {
+    tagint cell;
+    bloodlb::morse::Closest c;
+    int v[3];
+  };
+  std::vector<Contact> best_;    // per NP: the closest triangle of each cell in range
   double dmin_run_;    // this rank's smallest contact distance since setup
   bool energy_reduced_, stats_reduced_;
   double kappa_;    // dt * largest NP mobility * U''(r0), global
