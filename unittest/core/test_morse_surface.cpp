@@ -153,6 +153,39 @@ TEST(MorseSurface, RandomPointsAgainstBruteForce)
   for (int r = 0; r < 7; ++r) EXPECT_GT(seen[r], 0) << "region " << r << " never sampled";
 }
 
+// point_triangle_sq + point_triangle_finish (the searches' form, no square root for far
+// triangles) give point_triangle's result bit for bit, in every region, for a zero-area
+// triangle and for a point on the surface
+TEST(MorseSurface, TwoPartFormIsPointTriangleBitForBit)
+{
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 2.0);
+  const double L0[3] = {0.0, 0.0, 0.0}, L1[3] = {1.0, 1.0, 0.0}, L2[3] = {2.0, 2.0, 0.0};    // on a line
+  int seen[7] = {0};
+  auto same = [](const Closest &a, const Closest &b) {
+    if (a.region != b.region || a.d != b.d) return false;
+    for (int d = 0; d < 3; ++d)
+      if (a.c[d] != b.c[d] || a.w[d] != b.w[d] || a.n[d] != b.n[d]) return false;
+    return true;
+  };
+  for (int t = 0; t < 600; ++t) {
+    double p[3] = {u(rng), u(rng), u(rng) - 0.5};
+    const bool line = t % 3 == 2;
+    const double *a = line ? L0 : X0, *b = line ? L1 : X1, *c = line ? L2 : X2;
+    if (t == 0)
+      for (int d = 0; d < 3; ++d) p[d] = (X0[d] + X1[d] + X2[d]) / 3.0;    // on the face: d = 0
+    const Closest ref = point_triangle(p, a, b, c);
+    Closest two;
+    const double d2 = point_triangle_sq(p, a, b, c, two);
+    EXPECT_EQ(two.region, ref.region);
+    EXPECT_EQ(std::sqrt(d2), ref.d);
+    point_triangle_finish(p, a, b, c, d2, two);
+    EXPECT_TRUE(same(two, ref)) << "point " << t;
+    if (!line) seen[ref.region]++;
+  }
+  for (int r = 0; r < 7; ++r) EXPECT_GT(seen[r], 0) << "region " << r << " never sampled";
+}
+
 TEST(MorseSurface, GradientsBalanceForceAndTorque)
 {
   std::mt19937_64 rng(11);

@@ -22,12 +22,21 @@ double segment_t(const double p[3], const double a[3], const double b[3])
   return t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
 }
 
-void finish(const double p[3], const double *x[3], Closest &r)
+// the closest point from the weights; returns the squared distance
+double closest_point(const double p[3], const double *x[3], Closest &r)
 {
   for (int d = 0; d < 3; ++d) r.c[d] = r.w[0] * x[0][d] + r.w[1] * x[1][d] + r.w[2] * x[2][d];
   double pc[3];
   sub(p, r.c, pc);
-  r.d = std::sqrt(dot(pc, pc));
+  return dot(pc, pc);
+}
+
+// distance and direction from the closest point and the squared distance
+void finish_from(const double p[3], const double *x[3], double d2, Closest &r)
+{
+  double pc[3];
+  sub(p, r.c, pc);
+  r.d = std::sqrt(d2);
   if (r.d > 0.0) {
     for (int d = 0; d < 3; ++d) r.n[d] = pc[d] / r.d;
   } else {
@@ -41,6 +50,11 @@ void finish(const double p[3], const double *x[3], Closest &r)
     const double l = std::sqrt(dot(nn, nn));
     for (int d = 0; d < 3; ++d) r.n[d] = l > 0.0 ? nn[d] / l : 0.0;
   }
+}
+
+void finish(const double p[3], const double *x[3], Closest &r)
+{
+  finish_from(p, x, closest_point(p, x, r), r);
 }
 
 // zero-area triangle: the closest of its three edges
@@ -66,10 +80,11 @@ void degenerate(const double p[3], const double *x[3], Closest &r)
 }
 }    // namespace
 
-Closest point_triangle(const double p[3], const double x0[3], const double x1[3], const double x2[3])
+namespace {
+// the weights and region of the closest point (Ericson's tests)
+void closest_weights(const double p[3], const double *x[3], Closest &r)
 {
-  Closest r;
-  const double *x[3] = {x0, x1, x2};
+  const double *x0 = x[0], *x1 = x[1], *x2 = x[2];
   double ab[3], ac[3], ap[3], bp[3], cp[3];
   sub(x1, x0, ab);
   sub(x2, x0, ac);
@@ -83,43 +98,37 @@ Closest point_triangle(const double p[3], const double x0[3], const double x1[3]
   };
   if (d1 <= 0.0 && d2 <= 0.0) {
     set(1.0, 0.0, 0.0, VERTEX0);
-    finish(p, x, r);
-    return r;
+    return;
   }
   sub(p, x1, bp);
   const double d3 = dot(ab, bp), d4 = dot(ac, bp);
   if (d3 >= 0.0 && d4 <= d3) {
     set(0.0, 1.0, 0.0, VERTEX1);
-    finish(p, x, r);
-    return r;
+    return;
   }
   const double vc = d1 * d4 - d3 * d2;
   if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
     const double v = d1 / (d1 - d3);
     set(1.0 - v, v, 0.0, EDGE01);
-    finish(p, x, r);
-    return r;
+    return;
   }
   sub(p, x2, cp);
   const double d5 = dot(ab, cp), d6 = dot(ac, cp);
   if (d6 >= 0.0 && d5 <= d6) {
     set(0.0, 0.0, 1.0, VERTEX2);
-    finish(p, x, r);
-    return r;
+    return;
   }
   const double vb = d5 * d2 - d1 * d6;
   if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
     const double w = d2 / (d2 - d6);
     set(1.0 - w, 0.0, w, EDGE20);
-    finish(p, x, r);
-    return r;
+    return;
   }
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
     const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
     set(0.0, 1.0 - w, w, EDGE12);
-    finish(p, x, r);
-    return r;
+    return;
   }
   const double sum = va + vb + vc;    // |ab x ac|^2
   if (!(sum > 0.0)) {
@@ -128,9 +137,32 @@ Closest point_triangle(const double p[3], const double x0[3], const double x1[3]
     const double v = vb / sum, w = vc / sum;
     set(1.0 - v - w, v, w, FACE);
   }
+}
+}    // namespace
+
+Closest point_triangle(const double p[3], const double x0[3], const double x1[3], const double x2[3])
+{
+  Closest r;
+  const double *x[3] = {x0, x1, x2};
+  closest_weights(p, x, r);
   finish(p, x, r);
   return r;
 }
+
+double point_triangle_sq(const double p[3], const double x0[3], const double x1[3], const double x2[3], Closest &r)
+{
+  const double *x[3] = {x0, x1, x2};
+  closest_weights(p, x, r);
+  return closest_point(p, x, r);
+}
+
+void point_triangle_finish(const double p[3], const double x0[3], const double x1[3], const double x2[3],
+                           double d2, Closest &r)
+{
+  const double *x[3] = {x0, x1, x2};
+  finish_from(p, x, d2, r);
+}
+
 
 double point_triangle_gradient(const double p[3], const double x0[3], const double x1[3],
                                const double x2[3], double gp[3], double g0[3], double g1[3], double g2[3])

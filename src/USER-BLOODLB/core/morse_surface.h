@@ -39,6 +39,14 @@ struct Closest {
 Closest point_triangle(const double p[3], const double x0[3], const double x1[3],
                        const double x2[3]);
 
+// The same in two parts, for searches that discard most triangles by distance: the weights,
+// region and closest point c, returning the squared distance (r.d and r.n not set) ...
+double point_triangle_sq(const double p[3], const double x0[3], const double x1[3],
+                         const double x2[3], Closest &r);
+// ... and then d = sqrt(d2) and n: r is then bit for bit point_triangle's
+void point_triangle_finish(const double p[3], const double x0[3], const double x1[3],
+                           const double x2[3], double d2, Closest &r);
+
 // d and its gradients: gp = dd/dp, g[k] = dd/dx_k (gp + g0 + g1 + g2 = 0)
 double point_triangle_gradient(const double p[3], const double x0[3], const double x1[3],
                                const double x2[3], double gp[3], double g0[3], double g1[3],
