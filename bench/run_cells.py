@@ -26,6 +26,10 @@ further into the styles, LAMMPS's Bond timer of the membrane run, and fix bloodl
 rest). The indicator is not wired into the fluid yet (core/indicator only): its column is empty.
 Per variant the fastest of the repeats counts; the slowest is in the CSV to show the noise.
 LAMMPS's timer breakdown (Bond, Neigh, Comm, Modify) of every run goes to the CSV as well.
+With --baseline <lmp> every run is made with that binary too, right before the same run with
+this one (A B A B ..., so both see the same load), and reported as case <case>_baseline; the
+split CSV then has both, each with CPU times (loop time x LAMMPS's CPU share) beside the wall
+times. The full variant prints its number of contacts and their energy at the end.
 With --styles it measures instead each membrane force alone, without the fluid: the first
 --styles-cells cells of the same lattice, moved by fix nve (dt 1e-4, no list rebuilds), one
 variant per term (bond wlc/pow, angle bloodlb/area, dihedral bloodlb/bending, fix bloodlb/cell;
@@ -129,7 +133,10 @@ def cells_input(variant, steps, ranks, mol, slots):
         lines.append(f"fix touch all bloodlb/contact {CONTACT}")
     lines += [f"fix sh all deform 1 xy erate {ERATE} remap v",
               "thermo_style custom step atoms xy", "thermo 0",
-              f"run {WARMUP}", f"run {steps}", ""]
+              f"run {WARMUP}", f"run {steps}"]
+    if variant == "full":    # the contacts and, where the fix reports them, its list builds
+        lines.append('print "contact: $(f_touch[1]) contacts, energy $(f_touch)"')
+    lines.append("")
     return "\n".join(lines)
 
 
@@ -219,6 +226,59 @@ def run_once(args, ranks, inp, steps, log, rundir):
     return rf.run_timed(args, ranks, inp, steps, log, rundir, SECTION_RE)
 
 
+def report(case, ranks, steps, verts, nodes, res, rows, split):
+    """Lines and CSV rows of one case from its runs res[variant] = [(loop, sections, atoms, cpu)]."""
+    best = {v: min(res[v], key=lambda x: x[0]) for v in VARIANTS}
+    T = {v: best[v][0] for v in VARIANTS}
+    # CPU time: loop time x LAMMPS's CPU share, the fastest of the repeats
+    C = {v: min(x[0] * x[3] / 100.0 for x in res[v]) for v in VARIANTS}
+    for v in VARIANTS:
+        ts = [x[0] for x in res[v]]
+        t, sec, atoms, cpu = best[v]
+        rows.append(dict(case=case, ranks=ranks, variant=v, steps=steps, atoms=atoms,
+                         loop_s_min=t, loop_s_max=max(ts), ms_per_step=1e3 * t / steps,
+                         bond_s=sec["Bond"], neigh_s=sec["Neigh"], comm_s=sec["Comm"],
+                         modify_s=sec["Modify"], other_s=sec["Other"], cpu_pct=cpu, cpu_s_min=C[v]))
+    t_node = T["fluid"] / (nodes * steps)
+
+    def line(name, dt, ratio=None):
+        x = dt / (verts * steps)
+        tail = f" step_ratio_to_fluid={ratio:.3f}" if ratio is not None else ""
+        print(f"bench cells-{name}: ns_per_vertex_step={1e9 * x:.1f} "
+              f"vertex_to_node_ratio={x / t_node:.2f}{tail}", flush=True)
+
+    line(case, T["full"] - T["fluid"], T["full"] / T["fluid"])
+    styles = best["membrane"][1]["Bond"]
+    parts = {"coupling": T["ibm"] - T["fluid"], "membrane": T["membrane"] - T["ibm"],
+             "membrane_styles": styles, "membrane_cellfix": T["membrane"] - T["ibm"] - styles,
+             "contact": T["full"] - T["membrane"]}
+    for name, dt in parts.items():
+        line(f"{case}-{name}", dt)
+    full_sec = best["full"][1]
+    # noise: the spread of the repeats of the whole scene and of the fluid alone
+    spread = {v: (max(x[0] for x in res[v]) / T[v] - 1) for v in VARIANTS}
+    c_node = C["fluid"] / (nodes * steps)
+    split.append(dict(case=case, ranks=ranks, steps=steps, vertices=verts, nodes=nodes,
+                      ns_per_node_step=1e9 * t_node,
+                      fluid_ms=1e3 * T["fluid"] / steps,
+                      coupling_ms=1e3 * parts["coupling"] / steps,
+                      membrane_styles_ms=1e3 * styles / steps,
+                      membrane_cellfix_ms=1e3 * parts["membrane_cellfix"] / steps,
+                      contact_ms=1e3 * parts["contact"] / steps,
+                      indicator_ms="",
+                      comm_ms_in_full=1e3 * full_sec["Comm"] / steps,
+                      neigh_ms_in_full=1e3 * full_sec["Neigh"] / steps,
+                      full_ms=1e3 * T["full"] / steps,
+                      step_ratio_to_fluid=T["full"] / T["fluid"],
+                      cpu_ns_per_node_step=1e9 * c_node,
+                      cpu_coupling_ms=1e3 * (C["ibm"] - C["fluid"]) / steps,
+                      cpu_membrane_ms=1e3 * (C["membrane"] - C["ibm"]) / steps,
+                      cpu_contact_ms=1e3 * (C["full"] - C["membrane"]) / steps,
+                      cpu_vertex_to_node_ratio=(C["full"] - C["fluid"]) / verts / (C["fluid"] / nodes),
+                      cpu_contact_node_eq_per_vertex=(C["full"] - C["membrane"]) / verts / (C["fluid"] / nodes),
+                      repeat_spread_fluid=spread["fluid"], repeat_spread_full=spread["full"]))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build-dir", type=Path, default=rf.REPO / "build",
@@ -237,6 +297,9 @@ def main():
     ap.add_argument("--styles-cells", type=int, default=50,
                     help="cells of the lattice for --styles (default: %(default)s)")
     ap.add_argument("--out", default="cells", help="name of the CSVs and run directory (default: %(default)s)")
+    ap.add_argument("--baseline", type=Path,
+                    help="another LAMMPS executable (e.g. a copy of main's build/lmp) run before each run of "
+                         "this one, reported as case <case>_baseline")
     args = ap.parse_args()
     if args.repeat is None:
         args.repeat = 1 if args.quick else 2
@@ -251,7 +314,10 @@ def main():
     bdir = args.build_dir.resolve()
     args.lmp = (args.lmp or bdir / "lmp").resolve()
     tool = (args.rbc_mesh or bdir / "rbc_mesh").resolve()
-    for exe in (args.lmp, tool):
+    binaries = [("", args.lmp)]
+    if args.baseline:
+        binaries.insert(0, ("_baseline", args.baseline.resolve()))
+    for exe in [b for _, b in binaries] + [tool]:
         if not os.access(exe, os.X_OK):
             sys.exit(f"run_cells: {exe} missing; build it with: make build")
     steps = STEPS[args.quick]
@@ -286,66 +352,27 @@ def main():
 
     rows, split = [], []
     for ranks in ranks_list:
-        case = f"np{ranks}"
         inputs = {}
         for v in VARIANTS:
-            inp = rundir / f"in.{case}_{v}"
+            inp = rundir / f"in.np{ranks}_{v}"
             inp.write_text(cells_input(v, steps, ranks, mol.name, slots))
             inputs[v] = inp
-        res = {v: [] for v in VARIANTS}
+        res = {(b, v): [] for b, _ in binaries for v in VARIANTS}
         for r in range(args.repeat):
             for v in VARIANTS:
-                log = rundir / f"log.{case}_{v}.{r}"
-                try:
-                    res[v].append(run_once(args, ranks, inputs[v], steps, log, rundir))
-                except rf.RunError as e:
-                    sys.exit(f"run_cells: {case} {v}: {e}")
-                t, sec, atoms, cpu = res[v][-1]
-                if cpu < rf.BUSY_CPU_PCT:
-                    rf.note(f"run_cells: {case} {v} run {r}: {cpu:.0f}% CPU (busy machine)")
-        best = {v: min(res[v], key=lambda x: x[0]) for v in VARIANTS}
-        T = {v: best[v][0] for v in VARIANTS}
-        for v in VARIANTS:
-            ts = [x[0] for x in res[v]]
-            t, sec, atoms, cpu = best[v]
-            rows.append(dict(case=case, ranks=ranks, variant=v, steps=steps, atoms=atoms,
-                             loop_s_min=t, loop_s_max=max(ts), ms_per_step=1e3 * t / steps,
-                             bond_s=sec["Bond"], neigh_s=sec["Neigh"], comm_s=sec["Comm"],
-                             modify_s=sec["Modify"], other_s=sec["Other"], cpu_pct=cpu))
-        t_node = T["fluid"] / (nodes * steps)
-
-        def per_vertex(dt):
-            return dt / (verts * steps)
-
-        def line(name, dt, ratio=None):
-            x = per_vertex(dt)
-            tail = f" step_ratio_to_fluid={ratio:.3f}" if ratio is not None else ""
-            print(f"bench cells-{name}: ns_per_vertex_step={1e9 * x:.1f} "
-                  f"vertex_to_node_ratio={x / t_node:.2f}{tail}", flush=True)
-
-        line(case, T["full"] - T["fluid"], T["full"] / T["fluid"])
-        styles = best["membrane"][1]["Bond"]
-        parts = {"coupling": T["ibm"] - T["fluid"], "membrane": T["membrane"] - T["ibm"],
-                 "membrane_styles": styles, "membrane_cellfix": T["membrane"] - T["ibm"] - styles,
-                 "contact": T["full"] - T["membrane"]}
-        for name, dt in parts.items():
-            line(f"{case}-{name}", dt)
-        full_sec = best["full"][1]
-        # noise: the spread of the repeats of the whole scene and of the fluid alone
-        spread = {v: (max(x[0] for x in res[v]) / T[v] - 1) for v in VARIANTS}
-        split.append(dict(case=case, ranks=ranks, steps=steps, vertices=verts, nodes=nodes,
-                          ns_per_node_step=1e9 * t_node,
-                          fluid_ms=1e3 * T["fluid"] / steps,
-                          coupling_ms=1e3 * parts["coupling"] / steps,
-                          membrane_styles_ms=1e3 * styles / steps,
-                          membrane_cellfix_ms=1e3 * parts["membrane_cellfix"] / steps,
-                          contact_ms=1e3 * parts["contact"] / steps,
-                          indicator_ms="",
-                          comm_ms_in_full=1e3 * full_sec["Comm"] / steps,
-                          neigh_ms_in_full=1e3 * full_sec["Neigh"] / steps,
-                          full_ms=1e3 * T["full"] / steps,
-                          step_ratio_to_fluid=T["full"] / T["fluid"],
-                          repeat_spread_fluid=spread["fluid"], repeat_spread_full=spread["full"]))
+                for b, exe in binaries:    # baseline first, then this binary: same load
+                    case = f"np{ranks}{b}"
+                    log = rundir / f"log.{case}_{v}.{r}"
+                    args.lmp = exe
+                    try:
+                        res[(b, v)].append(run_once(args, ranks, inputs[v], steps, log, rundir))
+                    except rf.RunError as e:
+                        sys.exit(f"run_cells: {case} {v}: {e}")
+                    t, sec, atoms, cpu = res[(b, v)][-1]
+                    if cpu < rf.BUSY_CPU_PCT:
+                        rf.note(f"run_cells: {case} {v} run {r}: {cpu:.0f}% CPU (busy machine)")
+        for b, _ in binaries:
+            report(f"np{ranks}{b}", ranks, steps, verts, nodes, {v: res[(b, v)] for v in VARIANTS}, rows, split)
 
     out = bdir / "bench" / f"{args.out}.csv"
     rf.write_csv(out, rows)

@@ -15,6 +15,10 @@ cases = [
     ("range_zero", B + F + f"strength {EPS} range 0\n", "'range' expects a positive number, got '0'"),
     ("cutoff_text", B + F + OK + " cutoff far\n", "'cutoff' expects a positive number, got 'far'"),
     ("lmax_zero", B + F + OK + " lmax 0\n", "'lmax' expects a positive number, got '0'"),
+    ("skin_negative", B + F + OK + " skin -0.1\n", "'skin' expects a number >= 0, got '-0.1'"),
+    # the lists reach the skin farther: the box that fits cutoff + lmax + skin may not fit them
+    ("box_too_small_for_skin", B + "comm_modify cutoff 12\n" + F + OK + " lmax 5.4 skin 0.6\nrun 0\n",
+     "must be wider than twice cutoff + lmax + skin + search skin"),
     ("value_missing", B + F + f"range {DX!r} strength\n", "'strength' expects 1 value, got nothing"),
     ("twice", B + F + OK + f" range {DX!r}\n", "'range' is given twice"),
     ("unknown_keyword", B + F + OK + " colour red\n", "unknown keyword 'colour'"),

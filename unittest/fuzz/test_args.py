@@ -100,6 +100,7 @@ STYLES = [
         ("beta", [("3.84", "pos", "beta")]),
         ("r0", [("0.06", "pos", "r0")]),
         ("lmax", [("2.5", "pos", "lmax")]),
+        ("skin", [("0.03", "nonneg", "skin")]),
         ("implicit", [("yes", "word", "implicit")]),
         ("np", [("np", "id", "np")]),
         ("inside", [("error", "word", "inside")]),

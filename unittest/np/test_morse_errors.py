@@ -54,6 +54,7 @@ cases = [
     ("beta_negative", base() + M + OK.replace(f"beta {BETA}", "beta -3") + "\n", "'beta' expects a positive number, got '-3'"),
     ("r0_zero", base() + M + OK.replace(f"r0 {R0!r}", "r0 0") + "\n", "'r0' expects a positive number, got '0'"),
     ("lmax_text", base() + M + OK + " lmax long\n", "'lmax' expects a positive number, got 'long'"),
+    ("skin_text", base() + M + OK + " skin thin\n", "'skin' expects a number >= 0, got 'thin'"),
     ("implicit_word", base() + M + OK + " implicit maybe\n", "'implicit' expects yes or no, got 'maybe'"),
     ("unknown_keyword", base() + M + OK + " colour red\n", "unknown keyword 'colour'"),
     ("inside_word", base() + M + OK + " inside maybe\n", "'inside' expects error or move, got 'maybe'"),
