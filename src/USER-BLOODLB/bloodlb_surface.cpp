@@ -160,18 +160,23 @@ void BloodlbSurface::check_edges()
     }
     own_build_ = neighbor->ncalls;
   }
-  double lmine = 0.0;
+  // on squared lengths: one square root for the longest (sqrt is monotonic, so it is the
+  // longest length), and the exact test on the length only near lmax
+  double l2mine = 0.0;
+  const double l2near = lmax * lmax * (1.0 - 1e-12);
   for (std::size_t t = 0; t < own_.size(); t += 3) {
     const int *v = &own_[t];
     for (int e = 0; e < 3; ++e) {
-      const double l = bloodlb::vec3::distance(x[v[e]], x[v[(e + 1) % 3]]);
-      lmine = std::max(lmine, l);
-      if (l > lmax)
+      const double *a = x[v[e]], *b = x[v[(e + 1) % 3]];
+      const double l2 = (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+      l2mine = std::max(l2mine, l2);
+      if (l2 >= l2near && std::sqrt(l2) > lmax)
         error->one(FLERR, "{}: a triangle edge of atom {} is {:.6g} long at step {}, more than lmax = {:.6g}, so "
-                          "contacts near it could be missed: give a larger 'lmax'", who_, tag[v[1]], l,
-                   update->ntimestep, lmax);
+                          "contacts near it could be missed: give a larger 'lmax'", who_, tag[v[1]],
+                   std::sqrt(l2), update->ntimestep, lmax);
     }
   }
+  const double lmine = std::sqrt(l2mine);
   MPI_Allreduce(&lmine, &ledge, 1, MPI_DOUBLE, MPI_MAX, world);
 }
 
