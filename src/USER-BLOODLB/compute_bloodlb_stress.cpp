@@ -3,20 +3,25 @@
    n, x, f and x (x) f with x unwrapped by the image flags; one MPI_Allreduce; the cell's
    stresslet about its vertex centroid c is then sum x f - c (x) F (F the cell's net force,
    zero for membrane forces alone), so it does not depend on where the cell has travelled.
+   With a fluid, its viscous stress comes from fix bloodlb/fluid (core/stress.h), evaluated in
+   the collision of each step this compute is scheduled for (timeflag).
 ------------------------------------------------------------------------- */
 
 #include "compute_bloodlb_stress.h"
 
 #include "bloodlb_surface.h"
+#include "fix_bloodlb_fluid.h"
 
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "modify.h"
 #include "update.h"
 
 #include "bloodlb_args.h"
 
 #include <algorithm>
+#include <cstring>
 
 using namespace LAMMPS_NS;
 
@@ -25,13 +30,21 @@ constexpr int PER_CELL = 16;    // n, x (3), f (3), x f (9)
 }
 
 ComputeBloodlbStress::ComputeBloodlbStress(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), ncell_(0)
+    Compute(lmp, narg, arg), ncell_(0), fluid_(nullptr)
 {
   bloodlb_args::Parser p(error, "Compute bloodlb/stress");
-  p.none(narg, arg, 3, "compute ID group bloodlb/stress");
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    if (strcmp(arg[iarg], "fluid") == 0) {
+      p.need(iarg, narg, arg, 1, "fix-ID of a fix bloodlb/fluid");
+      fluid_id_ = arg[iarg + 1];
+    } else {
+      p.unknown(arg[iarg], {"fluid"});
+    }
+  }
   vector_flag = 1;
-  size_vector = 6;
+  size_vector = fluid_id_.empty() ? 6 : 12;
   extvector = 0;
+  timeflag = 1;    // the fluid evaluates its stress in the collisions of the steps we are invoked on
   vector = new double[size_vector];
   for (int k = 0; k < size_vector; k++) vector[k] = 0.0;
 }
@@ -46,6 +59,15 @@ void ComputeBloodlbStress::init()
   if (!atom->molecule_flag)
     error->all(FLERR, "Compute bloodlb/stress needs molecule IDs (one per cell): use atom_style "
                       "bloodlb/membrane");
+  fluid_ = nullptr;
+  if (fluid_id_.empty()) return;
+  const int ifix = modify->find_fix(fluid_id_);
+  if (ifix < 0) error->all(FLERR, "Compute bloodlb/stress: fluid fix '{}' does not exist", fluid_id_);
+  if (strcmp(modify->fix[ifix]->style, "bloodlb/fluid") != 0)
+    error->all(FLERR, "Compute bloodlb/stress: fix '{}' is a {}, not a bloodlb/fluid", fluid_id_,
+               modify->fix[ifix]->style);
+  fluid_ = dynamic_cast<FixBloodlbFluid *>(modify->fix[ifix]);
+  fluid_->request_stress(id);
 }
 
 void ComputeBloodlbStress::compute_vector()
@@ -84,4 +106,5 @@ void ComputeBloodlbStress::compute_vector()
     const int a = pair[k][0], b = pair[k][1];
     vector[k] = -0.5 * (S[3 * a + b] + S[3 * b + a]) / vol;
   }
+  if (fluid_) fluid_->viscous_stress(vector + 6);
 }

@@ -1,6 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    BloodLB: compute bloodlb/stress -- the particle stress of the cells in its group, the sum of
-   their membrane stresslets over the box volume, -sum_i (x_i - c_cell) f_i / V, for the
+   their membrane stresslets over the box volume, -sum_i (x_i - c_cell) f_i / V, and with
+   'fluid <fix-ID>' the fluid's mean viscous stress with each node's own viscosity, for the
    suspension's shear stress and relative viscosity. doc/compute_bloodlb_stress.rst.
 ------------------------------------------------------------------------- */
 
@@ -15,6 +16,7 @@ ComputeStyle(bloodlb/stress,ComputeBloodlbStress);
 
 #include "compute.h"
 
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -28,6 +30,8 @@ class ComputeBloodlbStress : public Compute {
 
  private:
   int ncell_;                    // molecule IDs 1..ncell_
+  std::string fluid_id_;         // empty: the particle stress alone
+  class FixBloodlbFluid *fluid_;
   std::vector<double> loc_, sum_;    // per cell: n, sum x (3), sum f (3), sum x f (9)
 };
 

@@ -6,6 +6,7 @@
 #include "fix_bloodlb_fluid.h"
 
 #include "coupling.h"
+#include "stress.h"
 #include "bloodlb_args.h"
 #include "random.h"
 #include "bloodlb_restart.h"
@@ -13,6 +14,7 @@
 #include "atom.h"
 
 #include "comm.h"
+#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_deform.h"
@@ -376,6 +378,7 @@ void FixBloodlbFluid::init()
   set_contrast(nullptr, 1.0);
   set_tau();
   mach_warned_ = false;
+  stress_step_ = -1;
 }
 
 /* ----------------------------------------------------------------------
@@ -434,6 +437,12 @@ void FixBloodlbFluid::setup(int /*vflag*/)
     state_dt_ = update->dt;
   }
   tilt_now_ = domain->triclinic ? domain->xy : 0.0;
+  stress_clients_.clear();
+  for (const std::string &cid : stress_ids_) {
+    const int ic = modify->find_compute(cid);
+    if (ic >= 0 && strcmp(modify->compute[ic]->style, "bloodlb/stress") == 0)
+      stress_clients_.push_back(modify->compute[ic]);
+  }
   compute_stats();
   if (field_halo_) update_velocity_field(tilt_now_);
   if (vtk_every_ && update->ntimestep % vtk_every_ == 0) write_vtk();
@@ -462,6 +471,14 @@ void FixBloodlbFluid::lb_step()
     apply_force_field();
   else
     forcing_.field[0] = forcing_.field[1] = forcing_.field[2] = nullptr;    // e.g. a restart's
+  // the stress of this collision, read by compute bloodlb/stress at the end of this step: the
+  // populations the sweep is about to pull, through the halos just filled
+  for (Compute *c : stress_clients_)
+    if (c->matchstep(update->ntimestep)) {
+      bloodlb::sum_viscous_stress(grid_->lattice(), forcing_, stress_sum_);
+      stress_step_ = update->ntimestep;
+      break;
+    }
   const bloodlb::StepStats st = grid_->lattice().stream_collide(forcing_, velocity_output());
 
   double loc[2] = {(double) st.nbad, st.u2_max}, glob[2];
@@ -503,6 +520,30 @@ void FixBloodlbFluid::request_velocity_field(int halo, const char *who)
                    dec.P[2], c, AXIS[d], id, n, N_[d], dec.P[d], AXIS[d]);
     }
   field_halo_ = std::max(field_halo_, halo);
+}
+
+void FixBloodlbFluid::request_stress(const char *compute_id)
+{
+  if (std::find(stress_ids_.begin(), stress_ids_.end(), compute_id) == stress_ids_.end())
+    stress_ids_.emplace_back(compute_id);
+}
+
+void FixBloodlbFluid::viscous_stress(double mean[6])
+{
+  if (!initialised_)
+    error->all(FLERR, "Fix bloodlb/fluid {}: its viscous stress is asked for before its first run; the "
+                      "populations are set up by a run (run 0 is enough)", id);
+  if (stress_step_ != update->ntimestep) {
+    // not scheduled: the collision the next step would perform, with the forces of the last one
+    const double U = shear_velocity();
+    const double tilt = domain->triclinic ? domain->xy : 0.0;
+    grid_->exchange((tilt + 0.5 * U * update->dt) / dx_, lu_.velocity_to_lattice(U), &forcing_);
+    bloodlb::sum_viscous_stress(grid_->lattice(), forcing_, stress_sum_);
+    stress_step_ = update->ntimestep;
+  }
+  MPI_Allreduce(stress_sum_, mean, 6, MPI_DOUBLE, MPI_SUM, world);
+  const double scale = lu_.rho0 * dx_ * dx_ / (update->dt * update->dt) / ((double) N_[0] * N_[1] * N_[2]);
+  for (int m = 0; m < 6; ++m) mean[m] *= scale;
 }
 
 void FixBloodlbFluid::node_coords(const double *x, double s[3]) const

@@ -71,6 +71,14 @@ class FixBloodlbFluid : public Fix {
   // run. Also adds an 'interior' field to the .vti files.
   void set_contrast(const unsigned char *phase, double lambda);
   double contrast_lambda() const { return forcing_.phase ? lambda_ : 1.0; }
+  // The fluid's viscous stress averaged over the lattice (stress units; xx yy zz xy xz yz), each
+  // node with its own viscosity (core/stress.h), for compute bloodlb/stress. A compute asks in
+  // its init, by ID (computes are initialised before fixes and may be deleted between runs: the
+  // fluid looks them up in its setup); on the steps LAMMPS has scheduled it for (its matchstep, as for pressure computes)
+  // the fluid evaluates it in that step's collision, with that step's forces; on any other step
+  // viscous_stress() evaluates it from the stored state and the last step's forces. Collective.
+  void request_stress(const char *compute_id);
+  void viscous_stress(double mean[6]);
   // A fix that moves atoms of its group with the fluid calls this in its init: fix deform must
   // then remap velocities, not positions, for any of them (error otherwise).
   void require_velocity_remap(int groupbit, const char *who) const;
@@ -141,6 +149,10 @@ class FixBloodlbFluid : public Fix {
   void apply_force_field();
   double node_force(int d, std::size_t id) const;    // uniform + per-node, lattice units
   void report_bad_node();    // ends the run with an error
+  std::vector<std::string> stress_ids_;           // computes that read viscous_stress()
+  std::vector<class Compute *> stress_clients_;    // the same, found in setup
+  bigint stress_step_ = -1;    // step whose collision stress_sum_ is of
+  double stress_sum_[6];       // this rank's sum over its nodes, lattice units
 };
 
 }    // namespace LAMMPS_NS

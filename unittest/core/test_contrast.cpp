@@ -4,9 +4,11 @@
 #include "lattice.h"
 #include "lattice_totals.h"
 #include "lees_edwards.h"
+#include "stress.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -277,4 +279,41 @@ TEST(Contrast, TwoViscosityCouetteProfile)
   // and the one-viscosity case would have the slope U / Ly everywhere: the contrast changed it
   EXPECT_GT(s_out, 1.5 * U / ny);
   std::printf("s_out / s_in = %.12f, effective slab %.4f of %d flagged layers\n", s_out / s_in, h_in, j1 - j0);
+
+  // The viscous stress (core/stress.h) of the collision the next step performs, with each node's
+  // own rate: in each layer's bulk it is the layer's viscosity times its slope, the same in both
+  // layers (the steady state carries one momentum flux), and its mean over the box is that flux.
+  exchange_periodic_le(L, U * (steps + 0.5), U, s);
+  const double mu_out = (tau_out - 0.5) / 3.0, mu_in = (tau_in - 0.5) / 3.0;
+  const double sigma = mu_out * s_out;
+  std::vector<double> sxy(ny);
+  for (int j = 0; j < ny; ++j) {
+    double f[Q], sg[6];
+    const double F[3] = {0.0, 0.0, 0.0};
+    for (int q = 0; q < Q; ++q) f[q] = L.population(q, L.idx(0 - c[q][0], j - c[q][1], 0 - c[q][2]));
+    node_viscous_stress(f, ph[L.idx(0, j, 0)] ? fc.omega_in : fc.omega, F, sg);
+    sxy[j] = sg[3];
+  }
+  for (int j = j0 + 2; j < j1 - 2; ++j) EXPECT_NEAR(sxy[j], mu_in * s_in, 1e-9 * sigma) << "j = " << j;
+  for (int j = j1 + 2; j < ny + j0 - 2; ++j) EXPECT_NEAR(sxy[j % ny], sigma, 1e-9 * sigma) << "j = " << j;
+  EXPECT_NEAR(mu_in * s_in, sigma, 1e-6 * sigma);
+  double sum[6];
+  sum_viscous_stress(L, fc, sum);
+  const double mean = sum[3] / (nx * ny * nz);
+  // the analytic mean stress: the two layers in series, the slab as thick as its flagged layers
+  // (the profile above puts its interfaces midway between the phases' last and first nodes)
+  const double series = U / ((j1 - j0) / mu_in + (ny - (j1 - j0)) / mu_out);
+  std::printf("mean sigma_xy %.12g, uniform %.12g, series law %.12g\n", mean, sigma, series);
+  double worst = 0.0;
+  for (int j = 0; j < ny; ++j) worst = std::max(worst, std::fabs(sxy[j] / sigma - 1.0));
+  std::printf("largest relative departure of a node's sigma_xy from the uniform one: %.2e\n", worst);
+  // at the interface nodes too: the pulled populations carry the flux whatever the neighbours' rates
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_NEAR(mean, sigma, 1e-9 * sigma);
+  EXPECT_NEAR(mean, series, 1e-9 * series);
+  // one rate for every node (a stress that ignores the contrast) is a third low here
+  Forcing one = fc;
+  one.phase = nullptr;
+  sum_viscous_stress(L, one, sum);
+  EXPECT_LT(sum[3] / (nx * ny * nz), 0.8 * sigma);
 }
