@@ -20,6 +20,8 @@
 #include "bloodlb_restart.h"
 #include "fix_bloodlb_ibm.h"
 
+#include <climits>
+
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -185,19 +187,19 @@ mb::WlcPow BondWlcPow::bond_of(int type, int i, int j) const
   return params_[type].bond_for(l0);
 }
 
-void BondWlcPow::check_range(const mb::WlcPow &b, double r, int i, int j, int type)
+std::string BondWlcPow::range_error(const mb::WlcPow &b, double r, int i, int j, int type) const
 {
-  if (mb::wlc_pow_in_range(b, r)) return;
-  if (r <= 0.0)
-    error->one(FLERR, "Bond wlc/pow: bond {}-{} (type {}) collapsed to zero length at step {}",
-               atom->tag[i], atom->tag[j], type, update->ntimestep);
+  const std::string cell = atom->molecule_flag ? fmt::format(" of cell {}", atom->molecule[i]) : "";
+  if (!(r > 0.0))
+    return fmt::format("Bond wlc/pow: bond {}-{} (type {}){} collapsed to zero length at step {}", atom->tag[i],
+                       atom->tag[j], type, cell, update->ntimestep);
   // a minimizer's step is bounded by min_modify dmax, not by the time step: say which one
   const char *why = update->whichflag == 2
       ? "the minimizer's steps are too long for the membrane (lower min_modify dmax), or the load "
         "on it: apply a large force in increments"
       : "the time step is too large for the membrane, or the load on it";
-  error->one(FLERR, "Bond wlc/pow: bond {}-{} (type {}) reached l = {:.6g} >= l_max = {:.6g} at step {}: {}",
-             atom->tag[i], atom->tag[j], type, r, b.l_max, update->ntimestep, why);
+  return fmt::format("Bond wlc/pow: bond {}-{} (type {}){} reached l = {:.6g} >= l_max = {:.6g} at step {}: {}",
+                     atom->tag[i], atom->tag[j], type, cell, r, b.l_max, update->ntimestep, why);
 }
 
 // The bond list changes only when the neighbour lists are rebuilt: the per-bond parameters
@@ -229,6 +231,7 @@ void BondWlcPow::compute(int eflag, int vflag)
   const int nlocal = atom->nlocal;
   const int newton_bond = force->newton_bond;
   double ebond = 0.0;
+  std::string bad;
 
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], type = bondlist[n][2];
@@ -237,7 +240,11 @@ void BondWlcPow::compute(int eflag, int vflag)
     const double delz = x[i1][2] - x[i2][2];
     const double r = std::sqrt(delx * delx + dely * dely + delz * delz);
     const mb::WlcPow &b = bonds_[n];
-    if (!mb::wlc_pow_in_range(b, r)) check_range(b, r, i1, i2, type);
+    if (!mb::wlc_pow_in_range(b, r)) {
+      // reported after the loop, by every rank at once; the bond adds nothing meanwhile
+      if (bad.empty()) bad = range_error(b, r, i1, i2, type);
+      continue;
+    }
 
     const double fbond = mb::wlc_pow_force(b, r) / r;
     if (eflag) ebond = mb::wlc_pow_energy(b, r);
@@ -254,6 +261,16 @@ void BondWlcPow::compute(int eflag, int vflag)
     }
     if (evflag) ev_tally(i1, i2, nlocal, newton_bond, ebond, fbond, delx, dely, delz);
   }
+  // one reduction per force evaluation, not per bond: the lowest rank with a bond out of
+  // range names it, and every rank stops with that message
+  int mine = bad.empty() ? INT_MAX : comm->me, first = INT_MAX;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, world);
+  if (first == INT_MAX) return;
+  int len = (int) bad.size();
+  MPI_Bcast(&len, 1, MPI_INT, first, world);
+  bad.resize(len);
+  MPI_Bcast(&bad[0], len, MPI_CHAR, first, world);
+  error->all(FLERR, bad);
 }
 
 double BondWlcPow::equilibrium_distance(int type)
@@ -296,7 +313,7 @@ double BondWlcPow::single(int type, double rsq, int i, int j, double &fforce)
   if (stale_) error->one(FLERR, "Bond wlc/pow: single() called before the first force evaluation");
   const mb::WlcPow b = bond_of(type, i, j);
   const double r = std::sqrt(rsq);
-  check_range(b, r, i, j, type);
+  if (!mb::wlc_pow_in_range(b, r)) error->one(FLERR, range_error(b, r, i, j, type));
   fforce = mb::wlc_pow_force(b, r) / r;
   return mb::wlc_pow_energy(b, r);
 }

@@ -16,6 +16,7 @@ BondStyle(wlc/pow,BondWlcPow);
 
 #include "membrane.h"
 
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -53,7 +54,8 @@ class BondWlcPow : public Bond {
   double rest_length(int type, int i, int j) const;
   bloodlb::membrane::WlcPow bond_of(int type, int i, int j) const;
   void cache_bonds();
-  void check_range(const bloodlb::membrane::WlcPow &, double r, int i, int j, int type);
+  // the ERROR text of a bond out of range (l <= 0 or l >= l_max)
+  std::string range_error(const bloodlb::membrane::WlcPow &, double r, int i, int j, int type) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -1,6 +1,7 @@
 """Every bad argument of bond wlc/pow, angle bloodlb/area, dihedral bloodlb/bending and
 fix bloodlb/cell ends the run with a LAMMPS ERROR line naming it; so do a missing reference
-(an atom style without x0) and a mesh with inward-facing triangles."""
+(an atom style without x0), a mesh with inward-facing triangles, and a bond stretched beyond
+l_max (on 1 and 2 ranks: one ERROR from every rank at once, not error->one)."""
 import os
 
 from mbtest import Checks, cell_input, make_mesh, parse_args, run_lammps
@@ -79,4 +80,17 @@ out = run_lammps(a.lmp, a.workdir, cell_input("inward.mol", ("cell",)) + "run 0\
 err = [l for l in out.splitlines() if l.startswith("ERROR")]
 ck.check(bool(err) and "cell (molecule) 1 has rest volume" in err[0] and "counter-clockwise" in err[0],
          f"inward: {err[0] if err else 'no ERROR; tail ' + out[-300:]!r}")
+# a bond beyond l_max is one ERROR from every rank at once, naming the bond, its cell and the
+# step: the vertices right of x = 2 are pulled 1.5 um away, so the stretched bonds lie on the
+# rank holding x > 0 only (processors 2 1 1); a one-rank error->one would print 'ERROR on proc 1'
+# and abort the others
+for np_ in (1, 2):
+    s = BASE.replace("boundary p p p", "boundary p p p\nprocessors * 1 1") + \
+        "region right block 2 INF INF INF INF INF\ngroup right region right\ndisplace_atoms right move 1.5 0 0\nrun 0\n"
+    out = run_lammps(a.lmp, a.workdir, s, f"lmax_np{np_}", np_=np_, expect_fail=True)
+    err = [l for l in out.splitlines() if l.startswith("ERROR")]
+    ok = bool(err) and err[0].startswith("ERROR: Bond wlc/pow: bond ") and " of cell 1 reached l = " in err[0] \
+        and ">= l_max" in err[0] and " at step 0: the time step is too large" in err[0]
+    ck.check(ok and "ERROR on proc" not in out and "MPI_ABORT" not in out,
+             f"l_max on {np_} rank(s): one ERROR from every rank: {err[0] if err else 'no ERROR; tail ' + out[-300:]!r}")
 ck.finish()
