@@ -39,7 +39,13 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-constexpr double VOLUME_TOL = 0.02;    // the leak check: flagged volume against mesh volume
+// The leak check's volume test: flagged volume against mesh volume within
+// max(VOLUME_TOL, LATTICE_K A dx / V). Counting the nodes inside a cell misses its volume by a
+// placement-dependent amount of zero mean that scales with the surface (A dx / V): a disc whose
+// faces lie along lattice planes gains or loses whole layers of nodes. LATTICE_K is 1.5 times
+// the largest ratio measured over placements (doc/fix_bloodlb_contrast.rst).
+constexpr double VOLUME_TOL = 0.02;
+constexpr double LATTICE_K = 0.15;
 }
 
 FixBloodlbContrast::FixBloodlbContrast(LAMMPS *lmp, int narg, char **arg) :
@@ -334,7 +340,7 @@ void FixBloodlbContrast::check()
   }
   // volumes: count over ranks against the mesh volume (the same global mesh on every rank)
   const std::size_t nc = cells_.size();
-  std::vector<double> cnt(nc), vol(nc, 0.0), ref(3 * nc, 0.0);
+  std::vector<double> cnt(nc), vol(nc, 0.0), area(nc, 0.0), ref(3 * nc, 0.0);
   for (std::size_t c = 0; c < nc; ++c) cnt[c] = (double) ind_->count(cells_[c]);
   MPI_Allreduce(MPI_IN_PLACE, cnt.data(), (int) nc, MPI_DOUBLE, MPI_SUM, world);
   std::vector<char> have(nc, 0);
@@ -353,17 +359,27 @@ void FixBloodlbContrast::check()
     }
     vol[c] += (a[0] * (b[1] * e[2] - b[2] * e[1]) + a[1] * (b[2] * e[0] - b[0] * e[2]) +
                a[2] * (b[0] * e[1] - b[1] * e[0])) / 6.0;
+    double u[3], w[3];
+    for (int d = 0; d < 3; ++d) {
+      u[d] = b[d] - a[d];
+      w[d] = e[d] - a[d];
+    }
+    const double n0 = u[1] * w[2] - u[2] * w[1], n1 = u[2] * w[0] - u[0] * w[2], n2 = u[0] * w[1] - u[1] * w[0];
+    area[c] += 0.5 * std::sqrt(n0 * n0 + n1 * n1 + n2 * n2);
   }
   const double dx = fluid_->units().dx, dv = dx * dx * dx;
   double worst = 0.0;
   for (std::size_t c = 0; c < nc; ++c) {
     const double v = std::fabs(vol[c]), err = std::fabs(cnt[c] * dv / v - 1.0);
+    const double tol = std::max(VOLUME_TOL, LATTICE_K * area[c] * dx / v);
     worst = std::max(worst, err);
-    if (!(err <= VOLUME_TOL))
+    if (!(err <= tol))
       error->all(FLERR, "Fix bloodlb/contrast: leak check failed at step {}: cell {} has {:.0f} fluid nodes "
-                        "flagged inside ({:.6g} volume units) against its mesh volume {:.6g}: {:.2f}% off (limit "
-                        "{}%); a cell below about 6 lattice spacings in radius misses this from the lattice alone",
-                 update->ntimestep, cells_[c], cnt[c], cnt[c] * dv, v, 100.0 * err, 100.0 * VOLUME_TOL);
+                        "flagged inside ({:.6g} volume units) against its mesh volume {:.6g}: {:.2f}% off, beyond "
+                        "the {:.2f}% the lattice alone can miss for its area {:.6g} (max(2%, {} A dx / V)); "
+                        "the indicator is wrong, or the cell is too thin for the lattice (use a finer dx)",
+                 update->ntimestep, cells_[c], cnt[c], cnt[c] * dv, v, 100.0 * err, 100.0 * tol, area[c],
+                 LATTICE_K);
   }
   vec_[1] = worst;
 }

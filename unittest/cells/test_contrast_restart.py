@@ -10,8 +10,7 @@ the test asserts that the contrast adds nothing to that: the resumed run at lamb
 to its uninterrupted run (within twice the distance) as the one without contrast is to its own, the
 flagged node counts agree exactly, and the contrast itself moves the vertices by more than a
 thousand times that distance (lambda = 5 against no contrast), so flags lost or changed on the
-restart would show. (No leak check here: this cell, 4.9
-lattice spacings in radius, is too coarse for its 2% volume bound; cells.contrast_leak checks.)"""
+restart would show. (No leak check here: cells.contrast_leak and cells.contrast_volume check.)"""
 import numpy as np
 from mbtest import HEALTHY, Checks, cell_input, make_mesh, parse_args, read_dump, run_lammps, thermo
 
