@@ -64,8 +64,8 @@ def contact_strength(gdot, a, delta=1.0):
 
 def script(g, ca, gdot, steps, lam=5.0, contact=True, dump_every=0, thermo_every=100, ibm=""):
     """LAMMPS input: the packed cells (cells.data) sheared at gdot for `steps` at capillary
-    number ca and viscosity ratio lam; thermo: step, strain, sigma^p_xy (compute bloodlb/stress),
-    contact energy, largest |V/V0 - 1| and |A/A0 - 1|. dump_every > 0: unwrapped vertex positions
+    number ca and viscosity ratio lam; thermo: step, strain, sigma^p_xy and the fluid's sigma^f_xy
+    (compute bloodlb/stress, each node with its own viscosity), contact energy, largest |V/V0 - 1| and |A/A0 - 1|. dump_every > 0: unwrapped vertex positions
     to cells.dump (for the overlap check)."""
     gs = MU * gdot * g["a"] / ca
     s = g["scale"]
@@ -105,9 +105,9 @@ fix ibm all bloodlb/ibm fluid fl {ibm}
     if lam != 1.0:
         out += f"fix inner all bloodlb/contrast fluid fl lambda {lam!r}\n"
     out += f"""fix shear all deform 1 xy erate {gdot!r} remap v
-compute st all bloodlb/stress
+compute st all bloodlb/stress fluid fl
 variable strain equal step*{gdot!r}
-thermo_style custom step v_strain c_st[4] {'f_touch' if contact else 'pe'} f_shape[4] f_shape[3]
+thermo_style custom step v_strain c_st[4] c_st[10] {'f_touch' if contact else 'pe'} f_shape[4] f_shape[3]
 thermo_modify format float %.10g
 thermo {thermo_every}
 """

@@ -16,8 +16,8 @@ Concentrated suspensions of red blood cells (examples/suspension/rbcs.py: 162-ve
 a = 4 dx, packed by python/bloodlb_pack.py in a 16^3 box):
 
   run.py --phi 0.2 0.4 --ca 0.055 0.55 [--lam 1] [--strains 4] [--gdot 2e-3]
-      relative viscosity eta_r = 1 + sigma^p_xy / (mu gdot) (compute bloodlb/stress, the mean
-      over the second half of the run) for each phi and Ca; appends to suspension_rbc.csv here
+      relative viscosity eta_r = (sigma^f_xy + sigma^p_xy) / (mu gdot) (compute bloodlb/stress
+      with the fluid's stress at each node's own viscosity, the mean over the second half of the run) for each phi and Ca; appends to suspension_rbc.csv here
       and draws doc/img/suspension_rbc.png against Pries et al. 1992's large-tube limit
       (--reuse: from the logs of earlier runs; a run an instability check stopped is kept,
       its window the second half of what it ran, and drawn open)
@@ -74,15 +74,21 @@ def viscosity(a):
     rows = []
     for phi in a.phi:
         for ca in a.ca:
-            work = os.path.join(a.scratch, f"rbc_phi{phi:g}_ca{ca:g}_lam{a.lam:g}_s{a.seed}")
-            g = rbcs.build(work, a.rbc_mesh, n_cells(phi), phi, seed=a.seed)
+            box = a.rbc_box
+            nc = a.rbc_cells or n_cells(phi, box)
+            work = os.path.join(a.scratch, f"rbc_phi{phi:g}_ca{ca:g}_lam{a.lam:g}_s{a.seed}" +
+                                (f"_b{box:g}" if box != rbcs.BOX else "") +
+                                (f"_c{nc}" if a.rbc_cells else "") + (f"_n{a.mesh_n}" if a.mesh_n != 4 else "") +
+                                (f"_drag{a.drag}" if a.drag else ""))
+            g = rbcs.build(work, a.rbc_mesh, nc, phi, seed=a.seed, box=box, n=a.mesh_n)
             steps = int(round(a.strains / a.gdot))
             t0 = time.time()
             failed = 0
             if not (a.reuse and os.path.exists(os.path.join(work, "log.rbc"))):
                 try:
-                    run_lammps(a.lmp, work, rbcs.script(g, ca, a.gdot, steps, lam=a.lam, thermo_every=50,
-                                                        ibm=f"every {a.every}"), "rbc", timeout=None)
+                    ibm = f"every {a.every}" + (f" drag {a.drag}" if a.drag else "")
+                    run_lammps(a.lmp, work, rbcs.script(g, ca, a.gdot, steps, lam=a.lam, thermo_every=50, ibm=ibm),
+                               "rbc", timeout=None)
                 except RuntimeError:
                     pass
             log = open(os.path.join(work, "log.rbc")).read()
@@ -94,19 +100,22 @@ def viscosity(a):
             wall = time.time() - t0
             t = thermo(log)[-1]
             half = t["v_strain"] >= 0.5 * t["v_strain"][-1]
-            sxy = t["c_st[4]"][half]
+            # the suspension's shear stress: the cells' stresslets plus the fluid's mean viscous
+            # stress with each node's own viscosity (lambda mu inside the cells)
+            sxy = t["c_st[4]"][half] + t["c_st[10]"][half] - rbcs.MU * a.gdot
             # error proxy: the means of the two halves of the averaged window
             q = np.array_split(sxy, 2)
             eta = 1 + sxy.mean() / (rbcs.MU * a.gdot)
             d_eta = abs(q[0].mean() - q[1].mean()) / (rbcs.MU * a.gdot)
             r = dict(phi=g["phi"], ca=ca, lam=a.lam, n=g["n_cells"], strains=t["v_strain"][-1], eta=eta, d_eta=d_eta,
-                     dA=t["f_shape[3]"][-1], dV=t["f_shape[4]"][-1], seed=a.seed, failed=failed, wall=wall)
+                     dA=t["f_shape[3]"][-1], dV=t["f_shape[4]"][-1], seed=a.seed, failed=failed, wall=wall,
+                     box=box, a=g["a"], nv=g["nv"], drag=0.0 if not a.drag or a.drag == "none" else 1.0)
             rows.append(r)
             print(f"phi {r['phi']:.3f} ({r['n']} cells, a = {g['a']:.2f} dx)  Ca {ca:g}  lambda {a.lam:g}: eta_r = "
                   f"{eta:.3f} (halves of the window differ by {d_eta:.3f}), {r['strains']:.2f} strains"
                   f"{' (stopped)' if failed else ''}, max |A/A0-1| {r['dA']:.3f}, |V/V0-1| {r['dV']:.3f}", flush=True)
     new = not os.path.exists(CSV_RBC)
-    keys = ("phi", "ca", "lam", "n", "strains", "eta", "d_eta", "dA", "dV", "seed", "failed")
+    keys = ("phi", "ca", "lam", "n", "strains", "eta", "d_eta", "dA", "dV", "seed", "failed", "box", "a", "nv", "drag")
     with open(CSV_RBC, "a") as f:
         if new:
             f.write(",".join(keys) + "\n")
@@ -115,28 +124,57 @@ def viscosity(a):
     plot_rbc()
 
 
+def pries(h):
+    """Pries, Neuhaus & Gaehtgens 1992's in-vitro fit in its large-tube limit (eta_45 = 3.2,
+    C = -0.8): 1.70, 2.21, 2.81 at 0.2, 0.3, 0.4."""
+    return 1.0 + 2.2 * ((1.0 - h) ** -0.8 - 1.0) / (0.55 ** -0.8 - 1.0)
+
+
+def hydrodynamic_phi(phi, a, delta=0.45):
+    """The volume fraction of cells thickened all round by the immersed boundary's delta (dx;
+    the capsule's drag radius exceeds its vertices' by 0.45 dx at a = 4): phi (1 + delta A / V),
+    A / V = 5.62 / a for the mesh tool's cell of radius a (dx)."""
+    return phi * (1.0 + delta * 5.62 / a)
+
+
 def plot_rbc():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     rows = np.atleast_1d(np.genfromtxt(CSV_RBC, delimiter=",", names=True))
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, ax = plt.subplots(figsize=(6.2, 4.4))
+    h = np.linspace(0, 0.5, 101)
+    ax.plot(h, pries(h), "k-", label="Pries et al. 1992, large tubes")
     px, py = zip(*PRIES)
-    ax.plot(px, py, "k-", label="Pries et al. 1992, large tubes")
-    for idx, (ca, m) in enumerate(zip(sorted(set(rows["ca"])), "osd^")):
-        sel = rows["ca"] == ca
-        for bad in (0, 1):
-            s2 = sel & (rows["failed"] == bad)
-            if s2.any():
-                ax.errorbar(rows["phi"][s2], rows["eta"][s2], yerr=rows["d_eta"][s2], fmt=m, capsize=3,
-                            color=f"C{idx}", mfc="none" if bad else f"C{idx}",
-                            label=f"Ca = {ca:g}, lambda = {rows['lam'][s2][0]:g}" + (" (run stopped early)" if bad else ""))
+    ax.plot(px, py, "k.")
+    hh = h[hydrodynamic_phi(h, 3.93) <= 0.6]    # the fit's range
+    ax.plot(hh, pries(hydrodynamic_phi(hh, 3.93)), "k--", lw=0.8,
+            label="the same at the IB's hydrodynamic phi (a = 3.9 dx)")
+    base = (rows["box"] == rbcs.BOX) & (rows["nv"] == 162) & (rows["strains"] <= 3.5) & (rows["drag"] == 0)
+    for idx, ca in enumerate(sorted(set(rows["ca"]))):
+        for lam, m in ((1.0, "o"), (5.0, "s")):
+            for bad in (0, 1):
+                s2 = base & (rows["ca"] == ca) & (rows["lam"] == lam) & (rows["failed"] == bad)
+                if s2.any():
+                    ax.errorbar(rows["phi"][s2], rows["eta"][s2], yerr=rows["d_eta"][s2], fmt=m, capsize=3,
+                                color=f"C{idx}", mfc="none" if bad else f"C{idx}",
+                                label=f"Ca {ca:g}, lambda {lam:g}" + (" (stopped early)" if bad else ", 3 strains"))
+    other = ~base
+    marks = iter("^vD*Ph")
+    for k in np.flatnonzero(other):
+        r = rows[k]
+        ax.errorbar([r["phi"] + 0.006 * (k % 3)], [r["eta"]], yerr=[r["d_eta"]], fmt=next(marks, "x"), capsize=3,
+                    color="C2" if r["ca"] < 0.1 else "C3",
+                    mfc="none" if r["failed"] else None,
+                    label=f"Ca {r['ca']:g}, lambda {r['lam']:g}: box {r['box']:g}, a {r['a']:.1f} dx, "
+                          f"{r['nv']:.0f} v, {r['strains']:.3g} strains" + (", drag auto" if r["drag"] else "") +
+                          (" (stopped)" if r["failed"] else ""))
     ax.set_xlabel("haematocrit phi")
     ax.set_ylabel("relative viscosity eta_r")
     ax.set_xlim(0, 0.5)
-    ax.set_ylim(1, None)
-    ax.legend(fontsize=8)
-    ax.set_title("reduced RBC suspensions: 16^3 box, 162-vertex cells, a = 4 dx", fontsize=9)
+    ax.set_ylim(1, 16)
+    ax.legend(fontsize=6.5, loc="upper left")
+    ax.set_title("reduced RBC suspensions (16^3 box, 162-vertex cells, a = 3.9 dx, unless noted)", fontsize=8)
     fig.tight_layout()
     fig.savefig(PNG_RBC, dpi=110)
     print("wrote", PNG_RBC)
@@ -185,8 +223,14 @@ def main():
     ap.add_argument("--ca", type=float, nargs="+", default=[0.055], help="capillary numbers mu gdot a / G_s")
     ap.add_argument("--lam", type=float, default=1.0, help="viscosity ratio (fix bloodlb/contrast)")
     ap.add_argument("--gdot", type=float, default=2e-3, help="shear rate (lattice units)")
+    ap.add_argument("--rbc-box", type=float, default=rbcs.BOX, help="(--phi) the RBC box's edge (dx)")
+    ap.add_argument("--rbc-cells", type=int, default=0,
+                    help="(--phi) number of cells (default: phi's at the mesh tool's size, so a ~ 4 dx); "
+                         "fewer cells in a larger box are larger cells")
+    ap.add_argument("--mesh-n", type=int, default=4, help="(--phi) rbc_mesh --n: 4 is 162 vertices, 8 is 642")
     ap.add_argument("--strains", type=float, default=4.0)
     ap.add_argument("--every", type=int, default=1, help="fix bloodlb/ibm every K")
+    ap.add_argument("--drag", default="", help="(--phi) fix bloodlb/ibm drag none|auto|ZETA (default: not given)")
     ap.add_argument("--overlap", action="store_true")
     ap.add_argument("--no-contact", action="store_true", help="(--overlap) without fix bloodlb/contact")
     ap.add_argument("--plot-only", action="store_true")
