@@ -230,7 +230,8 @@ def main():
     ap.add_argument("--mesh-n", type=int, default=4, help="(--phi) rbc_mesh --n: 4 is 162 vertices, 8 is 642")
     ap.add_argument("--strains", type=float, default=4.0)
     ap.add_argument("--every", type=int, default=1, help="fix bloodlb/ibm every K")
-    ap.add_argument("--drag", default="", help="(--phi) fix bloodlb/ibm drag none|auto|ZETA (default: not given)")
+    ap.add_argument("--drag", default="", help="(--phi) fix bloodlb/ibm drag none|auto|ZETA (default: not given; the keyword "
+                         "comes with branch k1's fix bloodlb/ibm)")
     ap.add_argument("--overlap", action="store_true")
     ap.add_argument("--no-contact", action="store_true", help="(--overlap) without fix bloodlb/contact")
     ap.add_argument("--plot-only", action="store_true")
