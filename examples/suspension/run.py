@@ -59,6 +59,9 @@ def place(n, box, rad, gap, rng):
 
 
 CSV_RBC = os.path.join(here, "suspension_rbc.csv")
+# eta_r per half strain of every run of 6 strains or more (the start-up overshoot)
+CSV_SERIES = os.path.join(here, "suspension_rbc_series.csv")
+SERIES_KEYS = ("phi", "ca", "lam", "box", "a", "nv", "seed", "drag", "strain", "eta")
 PNG_RBC = os.path.join(root, "doc", "img", "suspension_rbc.png")
 # Pries, Neuhaus & Gaehtgens 1992, relative apparent viscosity of blood in large tubes
 # (the in-vitro fit's large-diameter limit), at discharge haematocrit 0.2, 0.3, 0.4, 0.45
@@ -111,6 +114,8 @@ def viscosity(a):
                      dA=t["f_shape[3]"][-1], dV=t["f_shape[4]"][-1], seed=a.seed, failed=failed, wall=wall,
                      box=box, a=g["a"], nv=g["nv"], drag=0.0 if not a.drag or a.drag == "none" else 1.0)
             rows.append(r)
+            if t["v_strain"][-1] >= 6:
+                append_series(r, t, a.gdot)
             print(f"phi {r['phi']:.3f} ({r['n']} cells, a = {g['a']:.2f} dx)  Ca {ca:g}  lambda {a.lam:g}: eta_r = "
                   f"{eta:.3f} (halves of the window differ by {d_eta:.3f}), {r['strains']:.2f} strains"
                   f"{' (stopped)' if failed else ''}, max |A/A0-1| {r['dA']:.3f}, |V/V0-1| {r['dV']:.3f}", flush=True)
@@ -122,6 +127,21 @@ def viscosity(a):
         for r in rows:
             f.write(",".join(f"{r[k]:.6g}" for k in keys) + "\n")
     plot_rbc()
+
+
+def append_series(r, t, gdot):
+    """eta_r of run r averaged over each half strain of its thermo t, appended to CSV_SERIES."""
+    s = t["v_strain"]
+    eta = (t["c_st[4]"] + t["c_st[10]"]) / (rbcs.MU * gdot)
+    new = not os.path.exists(CSV_SERIES)
+    with open(CSV_SERIES, "a") as f:
+        if new:
+            f.write(",".join(SERIES_KEYS) + "\n")
+        for lo in np.arange(0.0, s[-1] - 1e-9, 0.5):
+            sel = (s > lo) & (s <= lo + 0.5)
+            if sel.any():
+                v = dict(r, strain=lo + 0.25, eta=eta[sel].mean())
+                f.write(",".join(f"{v[k]:.6g}" for k in SERIES_KEYS) + "\n")
 
 
 def pries(h):
@@ -142,7 +162,7 @@ def plot_rbc():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     rows = np.atleast_1d(np.genfromtxt(CSV_RBC, delimiter=",", names=True))
-    fig, ax = plt.subplots(figsize=(6.2, 4.4))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.4), gridspec_kw={"width_ratios": [1.4, 1]})
     h = np.linspace(0, 0.5, 101)
     ax.plot(h, pries(h), "k-", label="Pries et al. 1992, large tubes")
     px, py = zip(*PRIES)
@@ -175,6 +195,21 @@ def plot_rbc():
     ax.set_ylim(1, 16)
     ax.legend(fontsize=6.5, loc="upper left")
     ax.set_title("reduced RBC suspensions (16^3 box, 162-vertex cells, a = 3.9 dx, unless noted)", fontsize=8)
+    if os.path.exists(CSV_SERIES):
+        ser = np.atleast_1d(np.genfromtxt(CSV_SERIES, delimiter=",", names=True))
+        keys = sorted(set(zip(ser["phi"], ser["ca"], ser["lam"], ser["box"], ser["a"], ser["nv"], ser["seed"],
+                              ser["drag"])))
+        for k in keys:
+            sel = np.all([ser[n] == v for n, v in zip(SERIES_KEYS[:8], k)], axis=0)
+            ax2.plot(ser["strain"][sel], ser["eta"][sel], "o-", ms=3,
+                     label=f"phi {k[0]:g}, Ca {k[1]:g}, lambda {k[2]:g}, a {k[4]:.1f} dx, {k[5]:.0f} v, seed {k[6]:g}")
+        ax2.axhline(pries(0.2), color="k", lw=0.8)
+        ax2.axhline(pries(hydrodynamic_phi(0.2, 3.93)), color="k", ls="--", lw=0.8)
+        ax2.set_xlabel("strain")
+        ax2.set_ylabel("eta_r over each half strain")
+        ax2.set_ylim(1, None)
+        ax2.legend(fontsize=6.5)
+        ax2.set_title("start-up overshoot (lines: Pries at phi and at phi_h, a = 3.9 dx)", fontsize=8)
     fig.tight_layout()
     fig.savefig(PNG_RBC, dpi=110)
     print("wrote", PNG_RBC)
