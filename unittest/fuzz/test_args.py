@@ -117,6 +117,9 @@ STYLES = [
         ("check", [("0", "int0", "check")]),
         ("debug_leak", [("100", "int0", "debug_leak")]),
     ], {"fluid", "lambda"}, None),
+    ("compute bloodlb/stress", IBM_SCENE, "compute st all bloodlb/stress", [
+        ("fluid", [("fl", "id", "fluid")]),
+    ], set(), None),
     ("compute bloodlb/cell", MEMBRANE_SCENE, "compute shape all bloodlb/cell", [
         ("shape", [("vertices", "word", "shape")]),
     ], set(), None),
