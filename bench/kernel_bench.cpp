@@ -1,10 +1,12 @@
-// The fluid kernel alone (core, no MPI, no LAMMPS), FP64 against FP32 storage, alternating in one
-// process and timed in thread CPU time, so a shared machine's time slicing drops out (memory
+// The fluid kernel alone (core, no MPI, no LAMMPS), FP64 against FP32 storage (double arithmetic)
+// and FP32X (float arithmetic), alternating in one process and timed in thread CPU time, so a shared machine's time slicing drops out (memory
 // contention does not). A block that fits in the caches gives the kernel's compute ceiling; a
-// large one adds the memory traffic. Usage: kernel_bench nx ny nz steps rounds; by hand
+// large one adds the memory traffic. The "sweep" line times stream_collide alone, without the
+// periodic halo fill (which dominates small blocks). Usage: kernel_bench nx ny nz steps rounds; by hand
 // (build/kernel_bench), numbers in doc/benchmarks.rst.
 #include "lattice.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -32,26 +34,35 @@ int main(int argc, char **argv)
     std::fprintf(stderr, "kernel_bench: every argument must be a positive integer\n");
     return 1;
   }
-  Lattice fp64(nx, ny, nz), fp32(nx, ny, nz, Precision::FP32);
+  Lattice fp64(nx, ny, nz), fp32(nx, ny, nz, Precision::FP32), fp32x(nx, ny, nz, Precision::FP32X);
+  Lattice *lat[3] = {&fp64, &fp32, &fp32x};
   Forcing fc;
   fc.omega = 1.0 / 0.8;
-  double best[2] = {0.0, 0.0};
+  double best[3] = {0.0, 0.0, 0.0}, best_sweep[3] = {0.0, 0.0, 0.0};
   for (int r = 0; r < rounds; ++r)
-    for (int p = 0; p < 2; ++p) {
-      Lattice &L = p ? fp32 : fp64;
+    for (int p = 0; p < 3; ++p) {
+      Lattice &L = *lat[p];
       L.set_x_wrap(true);    // one block holding the periodic x extent, as on one rank
       L.stream_collide(fc);
       const double t0 = cpu_seconds();
+      double t_sweep = 0.0;    // the sweep alone, without the halo fill
       for (int s = 0; s < steps; ++s) {
         L.periodic_self(1);
         L.periodic_self(2);
+        const double ts = cpu_seconds();
         L.stream_collide(fc);
+        t_sweep += cpu_seconds() - ts;
       }
-      const double mlups = (double) nx * ny * nz * steps / (cpu_seconds() - t0) / 1e6;
-      if (mlups > best[p]) best[p] = mlups;
+      const double updates = (double) nx * ny * nz * steps / 1e6;
+      best[p] = std::max(best[p], updates / (cpu_seconds() - t0));
+      best_sweep[p] = std::max(best_sweep[p], updates / t_sweep);
     }
-  std::printf("kernel %dx%dx%d: fp64_cpu_mlups=%.1f fp32_cpu_mlups=%.1f ratio=%.2f streaming_stores=%d/%d\n",
-              nx, ny, nz, best[0], best[1], best[1] / best[0], (int) fp64.streaming_stores(),
-              (int) fp32.streaming_stores());
+  std::printf("kernel %dx%dx%d: fp64_cpu_mlups=%.1f fp32_cpu_mlups=%.1f fp32x_cpu_mlups=%.1f ratio=%.2f "
+              "ratio_x=%.2f streaming_stores=%d/%d/%d\n",
+              nx, ny, nz, best[0], best[1], best[2], best[1] / best[0], best[2] / best[0],
+              (int) fp64.streaming_stores(), (int) fp32.streaming_stores(), (int) fp32x.streaming_stores());
+  std::printf("sweep %dx%dx%d: fp64_cpu_mlups=%.1f fp32_cpu_mlups=%.1f fp32x_cpu_mlups=%.1f ratio=%.2f ratio_x=%.2f\n",
+              nx, ny, nz, best_sweep[0], best_sweep[1], best_sweep[2], best_sweep[1] / best_sweep[0],
+              best_sweep[2] / best_sweep[0]);
   return 0;
 }

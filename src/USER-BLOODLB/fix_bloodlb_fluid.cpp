@@ -243,9 +243,8 @@ void FixBloodlbFluid::parse(int narg, char **arg)
       vtk_prefix_ = arg[iarg + 2];
       iarg += 3;
     } else if (strcmp(key, "precision") == 0) {
-      p.need(iarg, narg, arg, 1, "fp64|fp32");
-      precision_ = p.choice(key, arg[iarg + 1], {"fp64", "fp32"}) == 0 ? bloodlb::Precision::FP64
-                                                                      : bloodlb::Precision::FP32;
+      p.need(iarg, narg, arg, 1, "fp64|fp32|fp32x");
+      precision_ = (bloodlb::Precision) p.choice(key, arg[iarg + 1], {"fp64", "fp32", "fp32x"});
       iarg += 2;
     } else if (strcmp(key, "mach") == 0) {
       p.need(iarg, narg, arg, 1, "Ma");
@@ -885,10 +884,15 @@ void FixBloodlbFluid::write_vtk()
 ------------------------------------------------------------------------- */
 
 namespace {
-// meta of the section: N_x N_y N_z dx tau rho0 dt precision (0 fp64, 1 fp32). The populations
-// are the stored values (f, or f - w_q in fp32) as doubles: exact, so a run continues bit for bit.
+// meta of the section: N_x N_y N_z dx tau rho0 dt precision (0 fp64, 1 fp32, 2 fp32x). The
+// populations are the stored values (f, or f - w_q in fp32 and fp32x) as doubles: exact, so a run
+// continues bit for bit.
 constexpr int RESTART_META = 8;
-const char *PRECISION_NAME[2] = {"fp64", "fp32"};
+const char *PRECISION_NAME[3] = {"fp64", "fp32", "fp32x"};
+const char *precision_name(double code)
+{
+  return code == 1.0 ? PRECISION_NAME[1] : code == 2.0 ? PRECISION_NAME[2] : PRECISION_NAME[0];
+}
 }
 
 void FixBloodlbFluid::write_restart(FILE *fp)
@@ -946,13 +950,13 @@ void FixBloodlbFluid::restart(char *buf)
                       "timestep {}; its lattice velocities would mean a flow {:.6g} times as fast: "
                       "define the fix with timestep {} and change it between runs", who, h[6],
                update->dt, h[6] / update->dt, h[6]);
-  // another precision's stored values are not this one's (fp32 stores f - w_q) and fp64 -> fp32
-  // cannot be exact: the state continues only in the precision it was written in
+  // another precision's stored values are not this one's (fp32 and fp32x store f - w_q, and
+  // compute differently) and fp64 -> fp32 cannot be exact: the state continues only in the
+  // precision it was written in
   if (h[7] != (double) precision_)
     error->all(FLERR, "{}: the restart state was written with 'precision {}', the fix is defined with "
                       "'precision {}'; define the fix with 'precision {}' to read it", who,
-               (h[7] == 1.0 ? PRECISION_NAME[1] : PRECISION_NAME[0]), PRECISION_NAME[(int) precision_],
-               (h[7] == 1.0 ? PRECISION_NAME[1] : PRECISION_NAME[0]));
+               precision_name(h[7]), PRECISION_NAME[(int) precision_], precision_name(h[7]));
   if ((std::fabs(h[4] - tau_) > 1e-12 * tau_ || h[5] != rho0_) && comm->me == 0)
     error->warning(FLERR, "Fix bloodlb/fluid: restart state was made with tau = {} and density {}; "
                           "continuing with tau = {} and density {}", h[4], h[5], tau_, rho0_);

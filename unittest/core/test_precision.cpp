@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cfloat>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <vector>
 
 using namespace bloodlb;
 using namespace bloodlb::d3q19;
@@ -79,6 +82,47 @@ TEST(Precision, StorageConversion)
         }
 }
 
+namespace {
+// The per-node inputs of a test step, filled by coordinates into each lattice's own layout (the
+// float storages pad rows to 16 values, FP64 to 8)
+struct StepInputs {
+  std::vector<double> field;
+  std::vector<unsigned char> phase;
+  Forcing fc;
+  StepInputs(const Lattice &L, int fmode)
+  {
+    fc.omega = 1.0 / 0.8;
+    const std::size_t n = L.nodes_with_halo();
+    field.assign(3 * n, 0.0);
+    phase.assign(n, 0);
+    if (fmode >= 1) fc.g[0] = 1e-5, fc.g[2] = -2e-5;
+    std::mt19937 gen(9);
+    std::uniform_real_distribution<double> U(-1e-4, 1e-4);
+    for (int k = 0; k < L.nz(); ++k)
+      for (int j = 0; j < L.ny(); ++j)
+        for (int i = 0; i < L.nx(); ++i) {
+          const std::size_t id = L.idx(i, j, k);
+          for (int d = 0; d < 3; ++d) field[d * n + id] = U(gen);
+          phase[id] = ((i + 7 * j + 13 * k) % 3) == 0;
+        }
+    if (fmode >= 2)
+      for (int d = 0; d < 3; ++d) fc.field[d] = field.data() + d * n;
+    if (fmode == 3) {
+      fc.phase = phase.data();
+      fc.omega_in = 1.0 / 2.5;
+    }
+  }
+};
+
+void copy_populations(const Lattice &from, Lattice &to)
+{
+  for (int q = 0; q < Q; ++q)
+    for (int k = 0; k < from.nz(); ++k)
+      for (int j = 0; j < from.ny(); ++j)
+        for (int i = 0; i < from.nx(); ++i) to.set_population(q, to.idx(i, j, k), from.population(q, from.idx(i, j, k)));
+}
+}    // namespace
+
 // One fused step in FP32 and in FP64 from the same populations (the FP32 lattice's values, exact
 // in double) and the same force: the arithmetic is double in both, so the FP32 result is the
 // FP64 result rounded once to its storage, f32 = w + float(f64 - w), bit for bit; and so within
@@ -90,37 +134,18 @@ TEST(Precision, StepMatchesFP64RoundedOnce)
     const int nx = 13, ny = 6, nz = 5;    // nx not a multiple of the vector width: the tail too
     Lattice L32(nx, ny, nz, Precision::FP32), L64(nx, ny, nz);
     randomise(L32, 5 + fmode);
-    for (int q = 0; q < Q; ++q)
-      for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < ny; ++j)
-          for (int i = 0; i < nx; ++i) L64.set_population(q, L64.idx(i, j, k), L32.population(q, L32.idx(i, j, k)));
+    copy_populations(L32, L64);
     fill_periodic(L32);
     fill_periodic(L64);
-    Forcing fc;
-    fc.omega = 1.0 / 0.8;
-    std::vector<double> field(3 * L32.nodes_with_halo());
-    if (fmode >= 1) fc.g[0] = 1e-5, fc.g[2] = -2e-5;
-    std::vector<unsigned char> phase(L32.nodes_with_halo());
-    if (fmode >= 2) {
-      std::mt19937 gen(9);
-      std::uniform_real_distribution<double> U(-1e-4, 1e-4);
-      for (double &v : field) v = U(gen);
-      for (int d = 0; d < 3; ++d) fc.field[d] = field.data() + d * L32.nodes_with_halo();
-    }
-    if (fmode == 3) {
-      for (std::size_t n = 0; n < phase.size(); ++n) phase[n] = (n * 7919) % 3 == 0;
-      fc.phase = phase.data();
-      fc.omega_in = 1.0 / 2.5;
-    }
-    L32.stream_collide(fc);
-    L64.stream_collide(fc);
+    StepInputs in32(L32, fmode), in64(L64, fmode);
+    L32.stream_collide(in32.fc);
+    L64.stream_collide(in64.fc);
     double worst = 0.0;
     for (int q = 0; q < Q; ++q)
       for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
           for (int i = 0; i < nx; ++i) {
-            const std::size_t id = L32.idx(i, j, k);
-            const double f64 = L64.population(q, id), f32 = L32.population(q, id);
+            const double f64 = L64.population(q, L64.idx(i, j, k)), f32 = L32.population(q, L32.idx(i, j, k));
             ASSERT_EQ(f32, Storage<float>::to_f(Storage<float>::from_f(f64, w[q]), w[q]))
                 << "fmode " << fmode << " q " << q << " node " << i << " " << j << " " << k;
             const double bound = 0.5 * FLT_EPSILON * std::fabs(f64 - w[q]) + 0.5 * DBL_EPSILON * std::fabs(f64);
@@ -131,30 +156,89 @@ TEST(Precision, StepMatchesFP64RoundedOnce)
   }
 }
 
-// The sweep's velocity output is the velocity of what is stored: in FP32, of the rounded values
+// FP32X computes the collision in float on the deviations a_q = f_q - w_q. With u = eps32/2 the
+// unit roundoff and D = sum_q |a_q| + |F| of the node (l1 norms of the inputs), the worst cases of
+// the operations are: the density and momentum sums, 18 u D each (a sum of 19 terms); the
+// velocity (one division and the force term) and u^2, a few u |u|, with |u| <= D / rho; the
+// equilibrium w_q (base + rho cu (3 + 4.5 cu)) carries the density's error times w_q <= 1/3 and
+// a few u of its own; a + omega (feq - a) adds 3 u of omega |feq - a| <= 2 D (omega < 2); the
+// Guo term w_q (1 - omega/2) (...) a few u |F|; the final rounding to storage u |a_out|. Summed
+// with omega < 2: at most (2 * 18/3 + 2 * 18 + 3 * 2 + 8) u D = 62 u D; the test uses 64 u D.
+// It also checks that the result is not FP32's (float arithmetic is really used).
+TEST(Precision, FloatArithmeticWithinRoundingBound)
+{
+  const double u = 0.5 * FLT_EPSILON;
+  for (int fmode = 0; fmode < 4; ++fmode) {
+    const int nx = 37, ny = 6, nz = 5;    // two 16-lane vectors and a tail of 5 per row
+    Lattice LX(nx, ny, nz, Precision::FP32X), L32(nx, ny, nz, Precision::FP32), L64(nx, ny, nz);
+    randomise(LX, 31 + fmode);
+    copy_populations(LX, L32);
+    copy_populations(LX, L64);
+    std::vector<double> D((std::size_t) nx * ny * nz, 0.0);
+    StepInputs inx(LX, fmode), in32(L32, fmode), in64(L64, fmode);
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          // pull stencil: the deviations the node reads come from its neighbours (periodic)
+          double s = 0.0;
+          for (int q = 0; q < Q; ++q) {
+            const int a = (i - c[q][0] + nx) % nx, b = (j - c[q][1] + ny) % ny, e = (k - c[q][2] + nz) % nz;
+            s += std::fabs(LX.population(q, LX.idx(a, b, e)) - w[q]);
+          }
+          for (int d = 0; d < 3; ++d)
+            s += std::fabs(in64.fc.g[d] + (in64.fc.field[d] ? in64.fc.field[d][L64.idx(i, j, k)] : 0.0));
+          D[((std::size_t) k * ny + j) * nx + i] = s;
+        }
+    fill_periodic(LX);
+    fill_periodic(L32);
+    fill_periodic(L64);
+    LX.stream_collide(inx.fc);
+    L32.stream_collide(in32.fc);
+    L64.stream_collide(in64.fc);
+    double worst = 0.0, differs = 0.0;
+    for (int q = 0; q < Q; ++q)
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) {
+            const double f64 = L64.population(q, L64.idx(i, j, k)), fx = LX.population(q, LX.idx(i, j, k));
+            const double bound = 64 * u * D[((std::size_t) k * ny + j) * nx + i];
+            ASSERT_LE(std::fabs(fx - f64), bound)
+                << "fmode " << fmode << " q " << q << " node " << i << " " << j << " " << k;
+            worst = std::max(worst, std::fabs(fx - f64) / bound);
+            differs = std::max(differs, std::fabs(fx - L32.population(q, L32.idx(i, j, k))));
+          }
+    EXPECT_GT(differs, 0.0) << "FP32X gave FP32's bits: its arithmetic is not float";
+    std::printf("[ measured ] fmode %d: worst FP32X error / bound %.3f\n", fmode, worst);
+  }
+}
+
+// The sweep's velocity output is the velocity of what is stored: in FP32 and FP32X, of the rounded
+// values, computed in double as velocity_from_moments() does
 TEST(Precision, VelocityOutputOfStoredState)
 {
-  const int nx = 11, ny = 4, nz = 3;
-  Lattice L(nx, ny, nz, Precision::FP32);
-  randomise(L, 21);
-  fill_periodic(L);
-  Forcing fc;
-  fc.omega = 1.2;
-  fc.g[1] = 3e-5;
-  std::vector<double> u(3 * (std::size_t) nx * ny * nz);
-  VelocityOut vo;
-  vo.u[0] = u.data();
-  vo.u[1] = u.data() + 1;
-  vo.u[2] = u.data() + 2;
-  vo.sx = 3;
-  vo.sy = 3 * (std::size_t) nx;
-  vo.sz = 3 * (std::size_t) nx * ny;
-  L.stream_collide(fc, &vo);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        double v[3];
-        L.velocity_from_moments(L.idx(i, j, k), fc.g, 1.0, v);
-        for (int d = 0; d < 3; ++d) EXPECT_EQ(u[i * vo.sx + j * vo.sy + k * vo.sz + d], v[d]);
-      }
+  for (Precision p : {Precision::FP32, Precision::FP32X}) {
+    const int nx = 37, ny = 4, nz = 3;    // vectors and a tail in both
+    Lattice L(nx, ny, nz, p);
+    randomise(L, 21);
+    fill_periodic(L);
+    Forcing fc;
+    fc.omega = 1.2;
+    fc.g[1] = 3e-5;
+    std::vector<double> u(3 * (std::size_t) nx * ny * nz);
+    VelocityOut vo;
+    vo.u[0] = u.data();
+    vo.u[1] = u.data() + 1;
+    vo.u[2] = u.data() + 2;
+    vo.sx = 3;
+    vo.sy = 3 * (std::size_t) nx;
+    vo.sz = 3 * (std::size_t) nx * ny;
+    L.stream_collide(fc, &vo);
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          double v[3];
+          L.velocity_from_moments(L.idx(i, j, k), fc.g, 1.0, v);
+          for (int d = 0; d < 3; ++d) EXPECT_EQ(u[i * vo.sx + j * vo.sy + k * vo.sz + d], v[d]) << (int) p;
+        }
+  }
 }

@@ -38,12 +38,15 @@ AlignedArray aligned_alloc_doubles(std::size_t n)
 Lattice::Lattice(int nx, int ny, int nz, Precision precision) : n_{nx, ny, nz}, prec_(precision)
 {
   if (nx < 1 || ny < 1 || nz < 1) throw std::invalid_argument("lattice block needs >= 1 node per direction");
-  // rows padded so every interior row starts on a 64-byte line (x halo at XPAD - 1)
-  sy_ = (((std::size_t) nx + XPAD + 1 + 7) / 8) * 8;
+  // rows padded so every interior row starts on a 64-byte line (x halo at xpad_ - 1): 8 values
+  // in FP64, 16 in the float storages (one 64-byte vector store per line)
+  xpad_ = (int) (64 / bytes_per_value(prec_));
+  const std::size_t line = (std::size_t) xpad_;
+  sy_ = (((std::size_t) nx + line + 1 + line - 1) / line) * line;
   sz_ = sy_ * ((std::size_t) ny + 2);
   total_ = sz_ * ((std::size_t) nz + 2);
   // one extra line between population arrays so the 19 streams do not share cache sets
-  stride_ = total_ + 8;
+  stride_ = total_ + line;
   // streaming stores pay off once the two arrays no longer fit in the caches (the threshold is
   // in bytes, so the same for every precision; doc/benchmarks.rst has the measurements)
   const std::size_t bytes = stride_ * Q * bytes_per_value(prec_);
@@ -81,13 +84,13 @@ double *Lattice::f64(int q) const
 
 double Lattice::population(int q, std::size_t id) const
 {
-  if (prec_ == Precision::FP32) return Storage<float>::to_f(fs<float>(q)[id], w[q]);
+  if (prec_ != Precision::FP64) return Storage<float>::to_f(fs<float>(q)[id], w[q]);
   return fs<double>(q)[id];
 }
 
 void Lattice::set_halo_population(int q, std::size_t id, double v)
 {
-  if (prec_ == Precision::FP32)
+  if (prec_ != Precision::FP64)
     fs<float>(q)[id] = Storage<float>::from_f(v, w[q]);
   else
     fs<double>(q)[id] = v;
@@ -102,7 +105,7 @@ void Lattice::set_population(int q, std::size_t id, double v)
 
 double Lattice::stored(int q, std::size_t id) const
 {
-  return prec_ == Precision::FP32 ? (double) fs<float>(q)[id] : fs<double>(q)[id];
+  return prec_ != Precision::FP64 ? (double) fs<float>(q)[id] : fs<double>(q)[id];
 }
 
 void Lattice::set_stored(int q, std::size_t id, double v)
@@ -114,7 +117,7 @@ void Lattice::set_stored(int q, std::size_t id, double v)
 
 void Lattice::set_halo_stored(int q, std::size_t id, double v)
 {
-  if (prec_ == Precision::FP32)
+  if (prec_ != Precision::FP64)
     fs<float>(q)[id] = (float) v;
   else
     fs<double>(q)[id] = v;
@@ -144,8 +147,11 @@ void Lattice::velocity_from_moments(std::size_t id, const double F[3], double sc
 
 // ---------------------------------------------------------------------------------------------
 // The kernel. Everything per direction is resolved at compile time (fold expressions over the
-// 19 directions, branches on the constant c[q]), so the x loop is straight-line arithmetic that
-// the compiler vectorises.
+// ---------------------------------------------------------------------------------------------
+// The kernel. Everything per direction is resolved at compile time (fold expressions over the
+// 19 directions, branches on the constant c[q]), so the x loop is straight-line arithmetic on
+// explicit vectors. One per-node body serves every storage type S, arithmetic type A, the vector
+// path and the row's tail.
 
 namespace {
 
@@ -173,198 +179,300 @@ template <int q, typename T> inline void add_momentum(T v, T &jx, T &jy, T &jz)
   if constexpr (c[q][2] == -1) jz -= v;
 }
 
-// One node (T = double) or one vector of nodes (T = GCC vector of doubles): moments, BGK with
-// Guo forcing. Returns the post-collision populations in out[], and rho and u^2 for the watch.
-// Forced inline: GCC leaves the per-node-force variant out of line otherwise, and then passes
-// the 19 vectors through memory.
-// O (the rate and the prefactor) is double for one rate per sweep, T for a rate per node.
-template <typename T, int FMODE, typename O, std::size_t... QS>
-[[gnu::always_inline]] inline void collide_node(const T (&fq)[Q], T (&out)[Q], T &rho_o, T &u2_o, O omega, O pref,
-                         T gx, T gy, T gz, std::index_sequence<QS...>)
-{
-  const T rho = (fq[QS] + ...);
-  T jx{}, jy{}, jz{};
-  (add_momentum<QS>(fq[QS], jx, jy, jz), ...);
-  const T inv = 1.0 / rho;
-  T ux, uy, uz;
-  if constexpr (FMODE == 0) {
-    ux = jx * inv;
-    uy = jy * inv;
-    uz = jz * inv;
-  } else {
-    ux = (jx + 0.5 * gx) * inv;
-    uy = (jy + 0.5 * gy) * inv;
-    uz = (jz + 0.5 * gz) * inv;
-  }
-  const T u2 = ux * ux + uy * uy + uz * uz;
-  const T base = rho * (1.0 - 1.5 * u2);
-  if constexpr (FMODE == 0) {
-    // f + omega (feq - f), not (1-omega) f + omega feq: the latter's mass is off by
-    // (1-omega) + omega - 1, a systematic rounding whenever that is not exactly 0
-    ((out[QS] = fq[QS] +
-         omega * (w[QS] * (base + rho * cdot<QS>(ux, uy, uz) * (3.0 + 4.5 * cdot<QS>(ux, uy, uz))) - fq[QS])),
-     ...);
-  } else {
-    const T uF = ux * gx + uy * gy + uz * gz;
-    ((out[QS] = fq[QS] +
-         omega * (w[QS] * (base + rho * cdot<QS>(ux, uy, uz) * (3.0 + 4.5 * cdot<QS>(ux, uy, uz))) - fq[QS]) +
-         w[QS] * pref * (3.0 * (cdot<QS>(gx, gy, gz) - uF) + 9.0 * cdot<QS>(ux, uy, uz) * cdot<QS>(gx, gy, gz))),
-     ...);
-  }
-  rho_o = rho;
-  u2_o = u2;
-}
-
-// Moments of the post-collision populations for the velocity output, summed in the order of
-// Lattice::moments (q = 0..18, left to right) so that both give the same bits.
-template <typename T, std::size_t... QS>
-[[gnu::always_inline]] inline void post_moments(const T (&f)[Q], T &rho, T &jx, T &jy, T &jz, std::index_sequence<QS...>)
-{
-  rho = (... + f[QS]);
-  jx = jy = jz = T{};
-  (add_momentum<QS>(f[QS], jx, jy, jz), ...);
-}
-
 constexpr std::ptrdiff_t pull_offset(int q, std::ptrdiff_t sy, std::ptrdiff_t sz)
 {
   return -(c[q][0] + c[q][1] * sy + c[q][2] * sz);
 }
 
-// vf: the W lanes of a vd in float, for FP32 storage (converted on load and store)
+// position of q among the five populations crossing the x face of that sign (face messages)
+constexpr int crossing_pos(int sign, int q)
+{
+  const Crossing cr = crossing(0, sign);
+  for (int a = 0; a < 5; ++a)
+    if (cr.q[a] == q) return a;
+  return -1;
+}
+
+// Vector types: vd holds W doubles, vfh W floats, vfw 2W floats and vdw 2W doubles (a 64-byte
+// register of floats, and its lanes in double for the velocity output).
 #if defined(__AVX512F__)
 constexpr int W = 8;
 typedef double vd __attribute__((vector_size(64)));
-typedef float vf __attribute__((vector_size(32)));
+typedef float vfh __attribute__((vector_size(32)));
+typedef float vfw __attribute__((vector_size(64)));
+typedef double vdw __attribute__((vector_size(128)));
 inline void store_nt(double *p, vd v) { _mm512_stream_pd(p, (__m512d) v); }
-inline void store_nt(float *p, vf v) { _mm256_stream_ps(p, (__m256) v); }
+inline void store_nt(float *p, vfh v) { _mm256_stream_ps(p, (__m256) v); }
+inline void store_nt(float *p, vfw v) { _mm512_stream_ps(p, (__m512) v); }
 #elif defined(__AVX__)
 constexpr int W = 4;
 typedef double vd __attribute__((vector_size(32)));
-typedef float vf __attribute__((vector_size(16)));
+typedef float vfh __attribute__((vector_size(16)));
+typedef float vfw __attribute__((vector_size(32)));
+typedef double vdw __attribute__((vector_size(64)));
 inline void store_nt(double *p, vd v) { _mm256_stream_pd(p, (__m256d) v); }
-inline void store_nt(float *p, vf v) { _mm_stream_ps(p, (__m128) v); }
+inline void store_nt(float *p, vfh v) { _mm_stream_ps(p, (__m128) v); }
+inline void store_nt(float *p, vfw v) { _mm256_stream_ps(p, (__m256) v); }
 #else
 constexpr int W = 1;
 typedef double vd;
-typedef float vf;
+typedef float vfh;
+typedef float vfw;
+typedef double vdw;
 inline void store_nt(double *p, vd v) { *p = v; }
-inline void store_nt(float *p, vf v) { *p = v; }
+inline void store_nt(float *p, vfh v) { *p = v; }
 #endif
-inline vd load(const double *p)
+
+// The arithmetic type's vector (V, L lanes) and the same lanes in double (DV, velocity output).
+template <class A> struct Arith {
+  using V = vd;
+  using DV = vd;
+  static constexpr int L = W;
+};
+template <> struct Arith<float> {
+  using V = vfw;
+  using DV = vdw;
+  static constexpr int L = W > 1 ? 2 * W : 1;
+};
+// L lanes of the storage type
+template <class S, class A>
+using SVec = std::conditional_t<std::is_same_v<S, double>, vd, std::conditional_t<std::is_same_v<A, double>, vfh, vfw>>;
+
+template <class To, class From> inline To convert(From v)
 {
-  vd v;
-  std::memcpy(&v, p, sizeof(vd));
+  if constexpr (W == 1 || std::is_same_v<To, From>)
+    return (To) v;
+  else
+    return __builtin_convertvector(v, To);
+}
+template <class V> inline V vload(const void *p)
+{
+  V v;
+  std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(double *p, vd v) { std::memcpy(p, &v, sizeof(vd)); }
-inline void store(float *p, vf v) { std::memcpy(p, &v, sizeof(vf)); }
+template <class V> inline void vstore(void *p, const V &v) { std::memcpy(p, &v, sizeof v); }
+// streaming store of any whole number of vd (the velocity output's DV)
+template <class DV> inline void stream_doubles(double *p, const DV &v)
+{
+  constexpr int n = sizeof(DV) / sizeof(vd);
+  vd part[n];
+  std::memcpy(part, &v, sizeof v);
+  for (int h = 0; h < n; ++h) store_nt(p + h * W, part[h]);
+}
+template <class V> inline auto lane(const V &v, int l)
+{
+  if constexpr (W == 1)
+    return v;
+  else
+    return v[l];
+}
 
-// the storage type's vector, and conversions that round exactly like Storage<S> per lane
-template <class S> using vstore = std::conditional_t<std::is_same_v<S, double>, vd, vf>;
-template <class S> inline vd to_double(vstore<S> v)
+// Arithmetic variables. A = double computes with the populations f themselves (FP64, and FP32
+// storage converted back to f = w + s exactly as Storage<float> does); A = float computes with
+// the deviations a = f - w_q as stored, which keeps the float's digits for the small deviations
+// of low-Mach flow. The body below is written once for both: only the density (1 + sum a) and the
+// equilibrium's constant part differ.
+template <class S, class A> constexpr bool shifted_arith = std::is_same_v<A, float>;
+
+// population q of L nodes from storage, in the arithmetic variable
+template <class S, class A, int q> inline typename Arith<A>::V load_a(const S *p)
 {
-  if constexpr (std::is_same_v<S, double> || W == 1)
-    return (vd) v;
+  const auto v = vload<SVec<S, A>>(p);
+  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+    return v;
   else
-    return __builtin_convertvector(v, vd);
+    return w[q] + convert<vd>(v);
 }
-template <class S> inline vstore<S> to_storage(vd v)
+template <class S, class A> inline A scalar_a(S s, double wq)
 {
-  if constexpr (std::is_same_v<S, double> || W == 1)
-    return (vstore<S>) v;
+  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+    return s;
   else
-    return __builtin_convertvector(v, vf);
+    return Storage<S>::to_f(s, wq);
 }
-// population q of W nodes from storage: w_q + s when shifted
-template <class S, int q> inline vd load_f(const S *p)
+// post-collision value (arithmetic variable) -> storage, rounded like Storage<S>::from_f
+template <class S, class A, int q> inline SVec<S, A> to_store(typename Arith<A>::V o)
 {
-  vstore<S> v;
-  std::memcpy(&v, p, sizeof v);
+  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+    return o;
+  else
+    return convert<vfh>(o - w[q]);
+}
+template <class S, class A> inline S scalar_store(A o, double wq)
+{
+  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+    return o;
+  else
+    return Storage<S>::from_f(o, wq);
+}
+// the population (in double) a stored vector stands for, as population() reads it
+template <class S, class A, int q> inline typename Arith<A>::DV stored_f(SVec<S, A> v)
+{
+  using DV = typename Arith<A>::DV;
   if constexpr (Storage<S>::shifted)
-    return w[q] + to_double<S>(v);
+    return w[q] + convert<DV>(v);
   else
-    return to_double<S>(v);
+    return v;
 }
-template <class S, int q> inline vstore<S> store_value(vd f)
-{
-  if constexpr (Storage<S>::shifted)
-    return to_storage<S>(f - w[q]);
-  else
-    return to_storage<S>(f);
-}
-template <class S, int q> inline vd stored_f(vstore<S> v)
-{
-  if constexpr (Storage<S>::shifted)
-    return w[q] + to_double<S>(v);
-  else
-    return to_double<S>(v);
-}
-inline double lane0(vd v)
-{
-  double d;
-  std::memcpy(&d, &v, sizeof d);
-  return d;
-}
+
 // W phase bytes to a lane mask and the lanes' rate: a select, so a node of phase 1 gets
 // omega_in's exact bits (a blend omega + p (omega_in - omega) would not)
-template <typename V> inline V phase_omega(const unsigned char *p, V om_out, V om_in)
+template <class A> inline typename Arith<A>::V phase_omega(const unsigned char *p, A om_out, A om_in)
 {
+  using V = typename Arith<A>::V;
   V ph;
-  for (int l = 0; l < W; ++l) ph[l] = p[l];
-  return ph != 0.0 ? om_in : om_out;
+  if constexpr (W == 1)
+    ph = p[0];
+  else
+    for (int l = 0; l < Arith<A>::L; ++l) ph[l] = p[l];
+  return ph != A(0) ? V{} + om_in : V{} + om_out;
 }
 
-template <class S, std::size_t... QS>
-inline void load_all(const S *const *src, std::size_t i, vd (&fq)[Q], std::index_sequence<QS...>)
+// Density, velocity and the equilibrium's common part of L nodes (or one on broadcast lanes).
+template <class V> struct Macro {
+  V rho, ux, uy, uz, u2, base, uF;
+};
+template <class A, bool SHIFT, int FMODE, class V, std::size_t... QS>
+[[gnu::always_inline]] inline Macro<V> macro(const V (&a)[Q], V gx, V gy, V gz, std::index_sequence<QS...>)
 {
-  ((fq[QS] = load_f<S, QS>(src[QS] + i)), ...);
-}
-// the post-collision populations in the storage type, and (for the velocity output) the
-// populations those stored values stand for
-template <class S, std::size_t... QS>
-inline void to_store_all(const vd (&out)[Q], vstore<S> (&sv)[Q], std::index_sequence<QS...>)
-{
-  ((sv[QS] = store_value<S, QS>(out[QS])), ...);
-}
-template <class S, std::size_t... QS>
-inline void from_store_all(const vstore<S> (&sv)[Q], vd (&f)[Q], std::index_sequence<QS...>)
-{
-  ((f[QS] = stored_f<S, QS>(sv[QS])), ...);
+  Macro<V> m;
+  const V sum = (a[QS] + ...);
+  V jx{}, jy{}, jz{};
+  (add_momentum<QS>(a[QS], jx, jy, jz), ...);
+  if constexpr (SHIFT)
+    m.rho = sum + A(1);
+  else
+    m.rho = sum;
+  const V inv = A(1) / m.rho;
+  if constexpr (FMODE == 0) {
+    m.ux = jx * inv;
+    m.uy = jy * inv;
+    m.uz = jz * inv;
+  } else {
+    m.ux = (jx + A(0.5) * gx) * inv;
+    m.uy = (jy + A(0.5) * gy) * inv;
+    m.uz = (jz + A(0.5) * gz) * inv;
+  }
+  m.u2 = m.ux * m.ux + m.uy * m.uy + m.uz * m.uz;
+  // feq_q = w_q (base + rho cu (3 + 4.5 cu)), in the arithmetic variable: with f itself base is
+  // rho (1 - 1.5 u^2), with f - w it is (rho - 1) - 1.5 rho u^2
+  if constexpr (SHIFT)
+    m.base = sum - A(1.5) * m.rho * m.u2;
+  else
+    m.base = m.rho * (A(1) - A(1.5) * m.u2);
+  if constexpr (FMODE != 0)
+    m.uF = m.ux * gx + m.uy * gy + m.uz * gz;
+  else
+    m.uF = V{};
+  return m;
 }
 
-// Periodic x halo from inside the sweep: node 0's c_x = -1 populations are what node nx-1 pulls
-// from x = nx, node nx-1's c_x = +1 populations what node 0 pulls from x = -1.
-template <int SIGN, class S, class V> inline void wrap_store(S *const *dst, int at, const V (&sv)[Q], int lane)
+// What one population's relaxation needs besides the node's variables: the row's outputs.
+template <class S, class A> struct RowOut {
+  using DV = typename Arith<A>::DV;
+  S *const *dst;
+  int i;          // first node of this vector (or the tail node)
+  bool lo, hi;    // it holds node 0 / node nx - 1 (in lane 0 / lane last)
+  int last;       // lane of node nx - 1
+  int nx;
+  bool xwrap;     // write the periodic x halo
+  double *cap_lo, *cap_hi;    // or capture the x face messages (null: neither)
+  DV r, jx, jy, jz;           // post-collision moments of the stored state (velocity output)
+};
+
+// Population q of the node(s): relax (BGK, Guo forcing), store, and feed the x halo and the
+// velocity output. f + omega (feq - f), not (1-omega) f + omega feq: the latter's mass is off by
+// (1-omega) + omega - 1, a systematic rounding whenever that is not exactly 0.
+template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, class V, class O>
+[[gnu::always_inline]] inline void relax_one(V aq, const Macro<V> &m, O omega, O pref, V gx, V gy, V gz,
+                                             RowOut<S, A> &ro)
 {
-  constexpr Crossing cr = crossing(0, SIGN);
-  for (int q : cr.q) dst[q][at] = sv[q][lane];
+  const V cu = cdot<q>(m.ux, m.uy, m.uz);
+  V o;
+  if constexpr (FMODE == 0) {
+    o = aq + omega * (A(w[q]) * (m.base + m.rho * cu * (A(3) + A(4.5) * cu)) - aq);
+  } else {
+    const V cg = cdot<q>(gx, gy, gz);
+    o = aq + omega * (A(w[q]) * (m.base + m.rho * cu * (A(3) + A(4.5) * cu)) - aq) +
+        A(w[q]) * pref * (A(3) * (cg - m.uF) + A(9) * cu * cg);
+  }
+  S *d = ro.dst[q];
+  S first, end;    // the stored values of the vector's first and last lane
+  SVec<S, A> sv{};
+  if constexpr (TAIL) {
+    first = end = scalar_store<S, A>(lane(o, 0), w[q]);
+    d[ro.i] = first;
+    if constexpr (VOUT) sv = SVec<S, A>{} + first;
+  } else {
+    sv = to_store<S, A, q>(o);
+    if constexpr (NT)
+      store_nt(d + ro.i, sv);
+    else
+      vstore(d + ro.i, sv);
+    first = lane(sv, 0);
+    end = lane(sv, ro.last);
+  }
+  // periodic x halo (or face message): node 0's c_x = -1 populations are what node nx-1 pulls
+  // from x = nx, node nx-1's c_x = +1 populations what node 0 pulls from x = -1
+  if constexpr (c[q][0] == -1) {
+    if (ro.lo) {
+      if (ro.xwrap)
+        d[ro.nx] = first;
+      else if (ro.cap_lo)
+        ro.cap_lo[crossing_pos(-1, q)] = first;
+    }
+  }
+  if constexpr (c[q][0] == 1) {
+    if (ro.hi) {
+      if (ro.xwrap)
+        d[-1] = end;
+      else if (ro.cap_hi)
+        ro.cap_hi[crossing_pos(1, q)] = end;
+    }
+  }
+  if constexpr (VOUT) {
+    // moments of what is stored, summed in the order of Lattice::moments (q = 0..18)
+    const auto f = stored_f<S, A, q>(sv);
+    if constexpr (q == 0) {
+      ro.r = f;
+      ro.jx = ro.jy = ro.jz = typename RowOut<S, A>::DV{};
+    } else {
+      ro.r += f;
+    }
+    add_momentum<q>(f, ro.jx, ro.jy, ro.jz);
+  }
 }
-template <int SIGN, class S> inline void wrap_store_scalar(S *const *dst, int at, const S (&sv)[Q])
+
+template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, class V, class O, std::size_t... QS>
+[[gnu::always_inline]] inline void relax_all(const V (&a)[Q], const Macro<V> &m, O omega, O pref, V gx, V gy,
+                                             V gz, RowOut<S, A> &ro, std::index_sequence<QS...>)
 {
-  constexpr Crossing cr = crossing(0, SIGN);
-  for (int q : cr.q) dst[q][at] = sv[q];
+  (relax_one<QS, S, A, FMODE, NT, VOUT, TAIL>(a[QS], m, omega, pref, gx, gy, gz, ro), ...);
 }
-// The same (stored) values captured into an x face message instead (several ranks along x).
-template <int SIGN, class V> inline void capture_store(double *buf, const V (&sv)[Q], int lane)
+
+template <class S, class A, std::size_t... QS>
+[[gnu::always_inline]] inline void load_all(const S *const *src, std::size_t i, typename Arith<A>::V (&a)[Q],
+                                            std::index_sequence<QS...>)
 {
-  constexpr Crossing cr = crossing(0, SIGN);
-  for (int a = 0; a < 5; ++a) buf[a] = sv[cr.q[a]][lane];
-}
-template <int SIGN, class S> inline void capture_store_scalar(double *buf, const S (&sv)[Q])
-{
-  constexpr Crossing cr = crossing(0, SIGN);
-  for (int a = 0; a < 5; ++a) buf[a] = sv[cr.q[a]];
+  ((a[QS] = load_a<S, A, QS>(src[QS] + i)), ...);
 }
 
 }    // namespace
 
-template <class S, int FMODE, bool NT, bool VOUT, bool PHASE>
+template <class S, class A, int FMODE, bool NT, bool VOUT, bool PHASE>
 StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
 {
+  static_assert(std::is_same_v<A, double> || Storage<S>::shifted, "float arithmetic needs shifted storage");
+  using V = typename Arith<A>::V;
+  using DV = typename Arith<A>::DV;
+  constexpr int L = Arith<A>::L;
+  constexpr bool SHIFT = shifted_arith<S, A>;
+  constexpr A big = std::is_same_v<A, float> ? (A) 3.0e38 : (A) 1e300;
   StepStats st;
-  const double omega = fc.omega;
-  const double pref = 1.0 - 0.5 * omega;
-  const double omega_in = fc.omega_in;
+  const A omega = (A) fc.omega;
+  const A pref = A(1) - A(0.5) * omega;
+  const A omega_in = (A) fc.omega_in;
   const int nx = n_[0], ny = n_[1], nz = n_[2];
   double rmin = 1e300, u2max = 0.0;
   long nbad = 0;
@@ -385,7 +493,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   }
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
-      const std::size_t base = idx(0, j, k);    // a multiple of 8: rows start on a cache line
+      const std::size_t base = idx(0, j, k);    // rows start on a cache line
       for (int q = 0; q < Q; ++q) {
         src[q] = reinterpret_cast<const S *>(f_.get()) + q * stride_ + base +
                  pull_offset(q, (std::ptrdiff_t) sy_, (std::ptrdiff_t) sz_);
@@ -395,9 +503,14 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
       const double *fy = FMODE == 2 ? fc.field[1] + base : nullptr;
       const double *fz = FMODE == 2 ? fc.field[2] + base : nullptr;
       const unsigned char *ph = PHASE ? fc.phase + base : nullptr;
+      RowOut<S, A> ro;
+      ro.dst = dst;
+      ro.nx = nx;
+      ro.xwrap = xwrap;
       // position of row (j,k) in an x face message, whose rows run over y = -1..ny
-      double *cap_lo = xcap ? xcap_[0].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
-      double *cap_hi = xcap ? xcap_[1].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
+      ro.cap_lo = xcap ? xcap_[0].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
+      ro.cap_hi = xcap ? xcap_[1].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
+      const bool edges = xwrap || xcap;
       double *ux = nullptr, *uy = nullptr, *uz = nullptr;
       double vscale = 0.0;
       std::size_t sx = 1;
@@ -410,125 +523,97 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         vscale = vo->scale;
       }
       int i = 0;
-      if constexpr (W > 1) {
+      if constexpr (L > 1) {
         // explicit vectors: the compiler's own vectorisation cannot use streaming stores,
         // which save the read-for-ownership of the 19 output lines
-        vd vmin = vd{} + 1e300, vmax = vd{}, vbad = vd{};
-        for (; i + W <= nx; i += W) {
-          vd fq[Q], out[Q], rho, u2;
-          load_all(src, (std::size_t) i, fq, seq);
-          vd gx = vd{} + fc.g[0], gy = vd{} + fc.g[1], gz = vd{} + fc.g[2];
+        V vmin = V{} + big, vmax = V{}, vbad = V{};
+        ro.last = L - 1;
+        for (; i + L <= nx; i += L) {
+          V a[Q];
+          load_all<S, A>(src, (std::size_t) i, a, seq);
+          // the force of these nodes, in double (the velocity output's) and in A
+          DV gxd = DV{} + fc.g[0], gyd = DV{} + fc.g[1], gzd = DV{} + fc.g[2];
           if constexpr (FMODE == 2) {
-            gx += load(fx + i);
-            gy += load(fy + i);
-            gz += load(fz + i);
+            gxd += vload<DV>(fx + i);
+            gyd += vload<DV>(fy + i);
+            gzd += vload<DV>(fz + i);
           }
+          const V gx = convert<V>(gxd), gy = convert<V>(gyd), gz = convert<V>(gzd);
+          const Macro<V> m = macro<A, SHIFT, FMODE>(a, gx, gy, gz, seq);
+          ro.i = i;
+          ro.lo = edges && i == 0;
+          ro.hi = edges && i + L == nx;
           if constexpr (PHASE) {
-            const vd om = phase_omega(ph + i, vd{} + omega, vd{} + omega_in);
-            collide_node<vd, FMODE>(fq, out, rho, u2, om, 1.0 - 0.5 * om, gx, gy, gz, seq);
+            const V om = phase_omega<A>(ph + i, omega, omega_in);
+            relax_all<S, A, FMODE, NT, VOUT, false>(a, m, om, A(1) - A(0.5) * om, gx, gy, gz, ro, seq);
           } else {
-            collide_node<vd, FMODE>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+            relax_all<S, A, FMODE, NT, VOUT, false>(a, m, omega, pref, gx, gy, gz, ro, seq);
           }
-          vstore<S> sv[Q];
-          to_store_all<S>(out, sv, seq);
           if constexpr (VOUT) {
-            vd r, jx, jy, jz;
-            if constexpr (Storage<S>::shifted) {
-              vd fr[Q];    // what is stored, as moments() will read it
-              from_store_all<S>(sv, fr, seq);
-              post_moments(fr, r, jx, jy, jz, seq);
-            } else {
-              post_moments(out, r, jx, jy, jz, seq);
-            }
-            const vd s = (vd{} + vscale) / r;
-            const vd vx = (jx - 0.5 * gx) * s, vy = (jy - 0.5 * gy) * s, vz = (jz - 0.5 * gz) * s;
+            const DV s = (DV{} + vscale) / ro.r;
+            const DV vx = (ro.jx - 0.5 * gxd) * s, vy = (ro.jy - 0.5 * gyd) * s, vz = (ro.jz - 0.5 * gzd) * s;
             if (sx != 1) {
-              for (int l = 0; l < W; ++l) {
+              for (int l = 0; l < L; ++l) {
                 ux[(i + l) * sx] = vx[l];
                 uy[(i + l) * sx] = vy[l];
                 uz[(i + l) * sx] = vz[l];
               }
             } else if (vnt) {
-              store_nt(ux + i, vx);
-              store_nt(uy + i, vy);
-              store_nt(uz + i, vz);
+              stream_doubles(ux + i, vx);
+              stream_doubles(uy + i, vy);
+              stream_doubles(uz + i, vz);
             } else {
-              store(ux + i, vx);
-              store(uy + i, vy);
-              store(uz + i, vz);
+              vstore(ux + i, vx);
+              vstore(uy + i, vy);
+              vstore(uz + i, vz);
             }
           }
-          for (int q = 0; q < Q; ++q) {
-            if constexpr (NT)
-              store_nt(dst[q] + i, sv[q]);
-            else
-              store(dst[q] + i, sv[q]);
-          }
-          if (xwrap) {
-            if (i == 0) wrap_store<-1>(dst, nx, sv, 0);
-            if (i + W == nx) wrap_store<1>(dst, -1, sv, W - 1);
-          } else if (xcap) {
-            if (i == 0) capture_store<-1>(cap_lo, sv, 0);
-            if (i + W == nx) capture_store<1>(cap_hi, sv, W - 1);
-          }
-          vmin = rho < vmin ? rho : vmin;
-          vmax = u2 > vmax ? u2 : vmax;
-          vbad += ((rho > 0.0) & (u2 < 1e300)) ? vd{} : vd{} + 1.0;
+          vmin = m.rho < vmin ? m.rho : vmin;
+          vmax = m.u2 > vmax ? m.u2 : vmax;
+          vbad += ((m.rho > A(0)) & (m.u2 < big)) ? V{} : V{} + A(1);
         }
-        for (int l = 0; l < W; ++l) {
-          rmin = vmin[l] < rmin ? vmin[l] : rmin;
-          u2max = vmax[l] > u2max ? vmax[l] : u2max;
-          nbad += (long) vbad[l];
+        for (int l = 0; l < L; ++l) {
+          rmin = lane(vmin, l) < rmin ? lane(vmin, l) : rmin;
+          u2max = lane(vmax, l) > u2max ? lane(vmax, l) : u2max;
+          nbad += (long) lane(vbad, l);
         }
       }
       for (; i < nx; ++i) {
-        // the row's last nx % W nodes go through the vector body on broadcast lanes: the
+        // the row's last nx % L nodes go through the same body on broadcast lanes: the
         // compiler contracts a*b+c into FMAs differently in a scalar copy of the body, and a
         // node's bits would then depend on where it falls in its row (on the x split, and on
         // whether the contrast's per-node rate is on)
-        vd fq[Q], vout[Q], vrho, vu2;
-        for (int q = 0; q < Q; ++q) fq[q] = vd{} + Storage<S>::to_f(src[q][i], w[q]);
+        V a[Q];
+        for (int q = 0; q < Q; ++q) a[q] = V{} + scalar_a<S, A>(src[q][i], w[q]);
         double sgx = fc.g[0], sgy = fc.g[1], sgz = fc.g[2];
         if constexpr (FMODE == 2) {
           sgx += fx[i];
           sgy += fy[i];
           sgz += fz[i];
         }
-        const vd gx = vd{} + sgx, gy = vd{} + sgy, gz = vd{} + sgz;
+        const V gx = V{} + (A) sgx, gy = V{} + (A) sgy, gz = V{} + (A) sgz;
+        const Macro<V> m = macro<A, SHIFT, FMODE>(a, gx, gy, gz, seq);
+        ro.i = i;
+        ro.lo = edges && i == 0;
+        ro.hi = edges && i == nx - 1;
+        ro.last = 0;
         if constexpr (PHASE) {
-          const vd om = vd{} + (ph[i] ? omega_in : omega);
-          collide_node<vd, FMODE>(fq, vout, vrho, vu2, om, 1.0 - 0.5 * om, gx, gy, gz, seq);
+          const V om = V{} + (ph[i] ? omega_in : omega);
+          relax_all<S, A, FMODE, NT, VOUT, true>(a, m, om, A(1) - A(0.5) * om, gx, gy, gz, ro, seq);
         } else {
-          collide_node<vd, FMODE>(fq, vout, vrho, vu2, omega, pref, gx, gy, gz, seq);
+          relax_all<S, A, FMODE, NT, VOUT, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
         }
-        S out[Q];
-        for (int q = 0; q < Q; ++q) out[q] = Storage<S>::from_f(lane0(vout[q]), w[q]);
-        const double rho = lane0(vrho), u2 = lane0(vu2);
         if constexpr (VOUT) {
-          vd r, jx, jy, jz;
-          if constexpr (Storage<S>::shifted) {
-            vd fr[Q];
-            for (int q = 0; q < Q; ++q) fr[q] = vd{} + Storage<S>::to_f(out[q], w[q]);
-            post_moments(fr, r, jx, jy, jz, seq);
-          } else {
-            post_moments(vout, r, jx, jy, jz, seq);
-          }
-          const vd sc = (vd{} + vscale) / r;
-          ux[i * sx] = lane0((jx - 0.5 * gx) * sc);
-          uy[i * sx] = lane0((jy - 0.5 * gy) * sc);
-          uz[i * sx] = lane0((jz - 0.5 * gz) * sc);
+          // in vectors like the vector path, for the same contraction into FMAs
+          const DV s = (DV{} + vscale) / ro.r;
+          ux[i * sx] = lane((ro.jx - 0.5 * (DV{} + sgx)) * s, 0);
+          uy[i * sx] = lane((ro.jy - 0.5 * (DV{} + sgy)) * s, 0);
+          uz[i * sx] = lane((ro.jz - 0.5 * (DV{} + sgz)) * s, 0);
         }
-        for (int q = 0; q < Q; ++q) dst[q][i] = out[q];
-        if (xwrap) {
-          if (i == 0) wrap_store_scalar<-1>(dst, nx, out);
-          if (i == nx - 1) wrap_store_scalar<1>(dst, -1, out);
-        } else if (xcap) {
-          if (i == 0) capture_store_scalar<-1>(cap_lo, out);
-          if (i == nx - 1) capture_store_scalar<1>(cap_hi, out);
-        }
+        const double rho = lane(m.rho, 0), u2 = lane(m.u2, 0);
         rmin = rho < rmin ? rho : rmin;
         u2max = u2 > u2max ? u2 : u2max;
-        nbad += (!(rho > 0.0) || !(u2 < 1e300)) ? 1 : 0;
+        nbad += (!(rho > 0.0) || !(u2 < big)) ? 1 : 0;
       }
     }
   if constexpr (NT && W > 1) _mm_sfence();
@@ -541,25 +626,26 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   return st;
 }
 
-template <class S, int FMODE, bool NT, bool PHASE>
+template <class S, class A, int FMODE, bool NT, bool PHASE>
 StepStats Lattice::sweep_with(const Forcing &fc, const VelocityOut *vo)
 {
-  return vo ? sweep<S, FMODE, NT, true, PHASE>(fc, vo) : sweep<S, FMODE, NT, false, PHASE>(fc, nullptr);
+  return vo ? sweep<S, A, FMODE, NT, true, PHASE>(fc, vo) : sweep<S, A, FMODE, NT, false, PHASE>(fc, nullptr);
 }
 
 // the contrast is chosen once per sweep: without a phase field the kernel is the one-rate one
-template <class S, int FMODE, bool NT> StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
+template <class S, class A, int FMODE, bool NT>
+StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
 {
-  return fc.phase ? sweep_with<S, FMODE, NT, true>(fc, vo) : sweep_with<S, FMODE, NT, false>(fc, vo);
+  return fc.phase ? sweep_with<S, A, FMODE, NT, true>(fc, vo) : sweep_with<S, A, FMODE, NT, false>(fc, vo);
 }
 
-template <class S> StepStats Lattice::sweep_precision(const Forcing &fc, const VelocityOut *vo)
+template <class S, class A> StepStats Lattice::sweep_precision(const Forcing &fc, const VelocityOut *vo)
 {
   if (fc.field[0] || fc.field[1] || fc.field[2])
-    return nt_ ? sweep_phase<S, 2, true>(fc, vo) : sweep_phase<S, 2, false>(fc, vo);
+    return nt_ ? sweep_phase<S, A, 2, true>(fc, vo) : sweep_phase<S, A, 2, false>(fc, vo);
   if (fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0)
-    return nt_ ? sweep_phase<S, 1, true>(fc, vo) : sweep_phase<S, 1, false>(fc, vo);
-  return nt_ ? sweep_phase<S, 0, true>(fc, vo) : sweep_phase<S, 0, false>(fc, vo);
+    return nt_ ? sweep_phase<S, A, 1, true>(fc, vo) : sweep_phase<S, A, 1, false>(fc, vo);
+  return nt_ ? sweep_phase<S, A, 0, true>(fc, vo) : sweep_phase<S, A, 0, false>(fc, vo);
 }
 
 StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
@@ -568,7 +654,11 @@ StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
     throw std::invalid_argument("velocity output needs all three components");
   if ((fc.field[0] || fc.field[1] || fc.field[2]) && !(fc.field[0] && fc.field[1] && fc.field[2]))
     throw std::invalid_argument("force field needs all three components");
-  return prec_ == Precision::FP32 ? sweep_precision<float>(fc, vo) : sweep_precision<double>(fc, vo);
+  switch (prec_) {
+    case Precision::FP32: return sweep_precision<float, double>(fc, vo);
+    case Precision::FP32X: return sweep_precision<float, float>(fc, vo);
+    default: return sweep_precision<double, double>(fc, vo);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

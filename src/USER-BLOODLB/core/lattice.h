@@ -4,7 +4,8 @@
 // pull-stream-and-collide sweep over the interior (halo -> interior read, interior write to a
 // second buffer, swap), so each node reads 19 and writes 19 values once: 304 bytes per update in
 // FP64, 152 in FP32. FP32 stores f - w_q (the deviation from the rest weights), which keeps the
-// float's digits for the small deviations of low-Mach flow; the arithmetic is double either way.
+// float's digits for the small deviations of low-Mach flow; its arithmetic is double (FP32) or
+// float on those deviations (FP32X: twice the lanes per vector).
 // Halos are filled by the caller between steps (MPI neighbours, periodic self-copies or
 // Lees-Edwards images): this class knows nothing of MPI or LAMMPS.
 #pragma once
@@ -42,8 +43,10 @@ template <class T> struct AlignedAllocator {
 };
 using AlignedVector = std::vector<double, AlignedAllocator<double>>;
 
-// How the populations are stored. FP64 stores f itself (the reference); FP32 stores f - w_q.
-enum class Precision { FP64 = 0, FP32 = 1 };
+// How the populations are stored and computed with. FP64 stores f itself (the reference); FP32
+// stores f - w_q as a float and computes in double from f = w_q + s; FP32X stores the same and
+// computes the collision in float on the deviations f - w_q.
+enum class Precision { FP64 = 0, FP32 = 1, FP32X = 2 };
 inline std::size_t bytes_per_value(Precision p) { return p == Precision::FP64 ? 8 : 4; }
 
 // Stored value <-> population, the one conversion every reader and writer of populations uses.
@@ -95,7 +98,6 @@ struct StepStats {
 class Lattice {
  public:
   static constexpr int Q = d3q19::Q;
-  static constexpr int XPAD = 8;    // interior x starts at a multiple of 8 doubles
 
   Lattice(int nx, int ny, int nz, Precision precision = Precision::FP64);
 
@@ -112,7 +114,7 @@ class Lattice {
   // storage index of interior node (i,j,k), 0-based interior coordinates; -1 and n are halos
   std::size_t idx(int i, int j, int k) const
   {
-    return (std::size_t) (i + XPAD) + sy_ * (std::size_t) (j + 1) + sz_ * (std::size_t) (k + 1);
+    return (std::size_t) (i + xpad_) + sy_ * (std::size_t) (j + 1) + sz_ * (std::size_t) (k + 1);
   }
 
   // Raw FP64 arrays (FP64 storage only; throws std::logic_error otherwise).
@@ -177,6 +179,7 @@ class Lattice {
  private:
   int n_[3];
   Precision prec_;
+  int xpad_;    // interior x starts at this index of a row: one 64-byte line of the storage type
   std::size_t sy_, sz_, total_, stride_;
   AlignedArray f_, fnew_;    // stride_ * Q values of the storage type each
   std::vector<double> scratch_;    // periodic self-copy buffers, kept to avoid per-step allocation
@@ -188,10 +191,13 @@ class Lattice {
   double *f64(int q) const;
   void set_halo_stored(int q, std::size_t id, double v);
   template <class S> S *fs(int q) const { return reinterpret_cast<S *>(f_.get()) + q * stride_; }
-  template <class S, int FMODE, bool NT, bool VOUT, bool PHASE> StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
-  template <class S, int FMODE, bool NT, bool PHASE> StepStats sweep_with(const Forcing &forcing, const VelocityOut *vout);
-  template <class S, int FMODE, bool NT> StepStats sweep_phase(const Forcing &forcing, const VelocityOut *vout);
-  template <class S> StepStats sweep_precision(const Forcing &forcing, const VelocityOut *vout);
+  // S: storage type, A: arithmetic type
+  template <class S, class A, int FMODE, bool NT, bool VOUT, bool PHASE>
+  StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
+  template <class S, class A, int FMODE, bool NT, bool PHASE>
+  StepStats sweep_with(const Forcing &forcing, const VelocityOut *vout);
+  template <class S, class A, int FMODE, bool NT> StepStats sweep_phase(const Forcing &forcing, const VelocityOut *vout);
+  template <class S, class A> StepStats sweep_precision(const Forcing &forcing, const VelocityOut *vout);
 
  public:
   // for benchmarks and tests: force or forbid streaming stores
