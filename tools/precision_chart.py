@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Accuracy of fix bloodlb/fluid's population precisions (`precision fp64|fp32`) against their
+"""Accuracy of fix bloodlb/fluid's population precisions (`precision fp64|fp32|fp32x`) against their
 speed, for doc/benchmarks.rst and doc/img/precision.png. Each point is a LAMMPS run in lattice
 units, measured against an exact answer:
   couette - Lees-Edwards Couette flow (4x16x4, tau 1, 3000 steps) at image velocities U from
@@ -28,7 +28,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from bloodlb import HEADER, box, run_lammps, thermo  # noqa: E402
 from vti import read_vti  # noqa: E402
 
-PRECISIONS = ["fp64", "fp32"]
+PRECISIONS = ["fp64", "fp32", "fp32x"]
 COUETTE_U = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
 WAVE_A = [1e-2, 1e-4, 1e-6, 1e-8]
 
@@ -161,7 +161,7 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 4, figsize=(17, 4))
-    mk = {"fp64": "o-", "fp32": "s-"}
+    mk = {"fp64": "o-", "fp32": "s-", "fp32x": "^-"}
     for p in PRECISIONS:
         ax[0].loglog(COUETTE_U, np.maximum(res[p]["couette"], 1e-17), mk[p], label=p)
         ax[1].loglog(WAVE_A, np.maximum(res[p]["wave"], 1e-17), mk[p], label=p)
@@ -183,8 +183,10 @@ def main():
     if sp:
         cases = list(sp)
         xs = np.arange(len(cases))
+        bw = 0.8 / len(PRECISIONS)
         for j, p in enumerate(PRECISIONS):
-            ax[3].bar(xs + (j - 0.5) * 0.4, [sp[c].get(p, np.nan) for c in cases], 0.4, label=p)
+            ax[3].bar(xs + (j - 0.5 * (len(PRECISIONS) - 1)) * bw, [sp[c].get(p, np.nan) for c in cases], bw,
+                      label=p)
         ax[3].set_xticks(xs)
         ax[3].set_xticklabels([c.replace("_", "\n") for c in cases], fontsize=7)
         ax[3].set(ylabel="MLUPS", title="speed (bench/run_fluid.py)")

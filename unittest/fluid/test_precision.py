@@ -1,10 +1,17 @@
-"""Reduced-precision populations (fix bloodlb/fluid precision fp32): the analytic tests within the
-tolerance that follows from float rounding, bitwise decomposition invariance and a bitwise restart
-within fp32, and a restart of the other precision refused with one ERROR naming 'precision'.
+"""Reduced-precision populations (fix bloodlb/fluid precision fp32 and fp32x): the analytic tests
+within the tolerance that follows from float rounding, bitwise decomposition invariance and a
+bitwise restart within each, and a restart of another precision refused with one ERROR naming
+'precision'.
 
 FP32 stores s = f - w_q as a float, so each step rounds every population by at most
-eps32/2 |s| (eps32 = 2^-23), and the arithmetic is double. The tolerances below are worst cases
-built from that bound, not from observed values."""
+eps32/2 |s| (eps32 = 2^-23), and the arithmetic is double. FP32X stores the same and computes the
+collision in float on s. The tolerances below are worst cases built from those bounds, not from
+observed values: per step, the x momentum of a node moves by at most K eps32/2 max|s|, with
+K = 10 for FP32 (the 10 populations with c_x != 0, rounded once each) and, for FP32X,
+K = 10 + 150 + 684 = 844: the same storage rounding, three roundings in a + omega (feq - a) of
+terms up to 5 max|s| for those 10 populations, and the momentum sum's error (18 roundings over
+19 terms) fed back through the equilibrium with omega < 2 (2 * 18 * 19). The density sum's error
+enters every equilibrium population as w_q times it and cancels in the momentum."""
 import os
 import struct
 
@@ -14,6 +21,8 @@ from lbtest import HEADER, Checks, box, parse_args, read_vti, run_lammps, thermo
 a = parse_args()
 ck = Checks()
 EPS32 = 2.0 ** -23
+K = {"fp32": 10, "fp32x": 844}    # per-step momentum rounding, in eps32/2 max|s| (see above)
+REDUCED = ("fp32", "fp32x")
 
 # --- Lees-Edwards Couette: the exact linear profile --------------------------------------------
 # Per step the x velocity is perturbed by at most (10 populations with c_x != 0) eps32/2 max|s|,
@@ -24,12 +33,13 @@ nx, ny, nz, erate, tau = 4, 16, 4, 1e-3, 1.0
 U = erate * ny
 nu = (tau - 0.5) / 3
 T = 1.0 / (nu * (2 * np.pi / ny) ** 2)
-tol_couette = T * 10 * EPS32 / 2 / 12
-for np_, grid in [(1, "1 1 1"), (2, "1 2 1"), (2, "2 1 1")]:
-    tag = f"couette_np{np_}_{grid.replace(' ', '')}"
+for prec, np_, grid in [("fp32", 1, "1 1 1"), ("fp32", 2, "1 2 1"), ("fp32", 2, "2 1 1"), ("fp32x", 1, "1 1 1"),
+                        ("fp32x", 2, "2 1 1")]:
+    tol_couette = T * K[prec] * EPS32 / 2 / 12
+    tag = f"couette_{prec}_np{np_}_{grid.replace(' ', '')}"
     run_lammps(a.lmp, a.workdir, HEADER + f"processors {grid}\n" + box(nx, ny, nz) + f"""
 timestep 1.0
-fix fl all bloodlb/fluid dx 1.0 tau {tau} precision fp32 vtk 3000 {tag}
+fix fl all bloodlb/fluid dx 1.0 tau {tau} precision {prec} vtk 3000 {tag}
 fix sh all deform 1 xy erate {erate} remap v
 thermo 1000
 run 3000
@@ -40,7 +50,7 @@ run 3000
     other = np.abs(d["velocity"][..., 1:]).max() / U
     ck.check(err < tol_couette and other < tol_couette,
              f"{tag}: max |u_x - U(y/L - 1/2)| / U = {err:.2e}, |u_y|,|u_z| <= {other:.2e} U "
-             f"(fp32 bound {tol_couette:.1e})")
+             f"({prec} bound {tol_couette:.1e})")
 
 # --- shear-wave decay: BGK's dispersion relation, and fp32 against fp64 ----------------------
 # The shifted storage keeps the relative precision of the wave as it decays: its amplitude is
@@ -52,7 +62,7 @@ nu_w, k = (tau_w - 0.5) / 3, 2 * np.pi / L
 steps = int(3.0 / (nu_w * k * k))
 steps -= steps % every
 rates = {}
-for prec in ("fp64", "fp32"):
+for prec in ("fp64",) + REDUCED:
     tag = f"wave_{prec}"
     run_lammps(a.lmp, a.workdir, HEADER + box(2, L, 2) + f"""
 timestep 1.0
@@ -66,20 +76,22 @@ run {steps}
            for s in t]
     rates[prec] = -np.polyfit(t, np.log(amp), 1)[0]
 theory = nu_w * k * k * (1 + tau_w * (1 - tau_w) * k * k / 3)
-rel = abs(rates["fp32"] / theory - 1)
-ck.check(rel < 1e-3, f"fp32 shear-wave decay rate within 0.1% of the lattice dispersion ({rel:.1e})")
-d32 = abs(rates["fp32"] / rates["fp64"] - 1)
-tol_wave = 10 * EPS32 * np.sqrt(steps) / 3
-ck.check(d32 < tol_wave, f"fp32 decay rate equals fp64's to {d32:.1e} (bound {tol_wave:.1e})")
+for prec in REDUCED:
+    rel = abs(rates[prec] / theory - 1)
+    ck.check(rel < 1e-3, f"{prec} shear-wave decay rate within 0.1% of the lattice dispersion ({rel:.1e})")
+    d32 = abs(rates[prec] / rates["fp64"] - 1)
+    tol_wave = K[prec] * EPS32 * np.sqrt(steps) / 3
+    ck.check(d32 < tol_wave, f"{prec} decay rate equals fp64's to {d32:.1e} (bound {tol_wave:.1e})")
 
 # --- decomposition invariance, bit for bit within fp32 -----------------------------------------
 # sheared (the tilt flips), forced, from a random field: every rank count and grid must give
 # the same bits, since a float halo value travels as a double (exact) and every node's
-# arithmetic is the same on any grid
-nx, ny, nz, steps = 10, 8, 6, 400
+# arithmetic is the same on any grid; nx = 20: on one rank the rows go through the vector body
+# (8 lanes fp32, 16 fp32x) and the tail, split along x through the tail only
+nx, ny, nz, steps = 20, 8, 6, 400
 fields = {}
 for np_, grid in [(1, "1 1 1"), (2, "2 1 1"), (2, "1 2 1"), (2, "1 1 2")]:
-    for prec in ("fp32",) if grid != "1 1 1" else ("fp32", "fp64"):
+    for prec in REDUCED if grid != "1 1 1" else REDUCED + ("fp64",):
         tag = f"dec_{prec}_{grid.replace(' ', '')}"
         run_lammps(a.lmp, a.workdir, HEADER + f"processors {grid}\n" + box(nx, ny, nz) + f"""
 timestep 1.0
@@ -89,45 +101,52 @@ thermo {steps}
 run {steps}
 """, tag, np_)
         fields[(prec, grid)] = read_vti(f"{a.workdir}/{tag}.{steps}.vti")
-ref = fields[("fp32", "1 1 1")]
-for grid in ["2 1 1", "1 2 1", "1 1 2"]:
-    d = fields[("fp32", grid)]
-    same = np.array_equal(d["velocity"], ref["velocity"]) and np.array_equal(d["density"], ref["density"])
-    ck.check(same, f"fp32 processors {grid}: velocity and density bitwise equal to 1 rank "
-             f"(max |du| {np.abs(d['velocity'] - ref['velocity']).max():.1e})")
-# the precision really changes the state (else the checks above say nothing about fp32), by an
-# amount of float rounding: relative to the flow speed, well under 1e-4 after 400 steps
-u64 = fields[("fp64", "1 1 1")]["velocity"]
-dd = np.abs(ref["velocity"] - u64).max() / np.abs(u64).max()
-ck.check(0 < dd < 400 * 19 * EPS32, f"fp32 differs from fp64 by {dd:.1e} of max|u| (> 0, < {400 * 19 * EPS32:.1e})")
+for prec in REDUCED:
+    ref = fields[(prec, "1 1 1")]
+    for grid in ["2 1 1", "1 2 1", "1 1 2"]:
+        d = fields[(prec, grid)]
+        same = np.array_equal(d["velocity"], ref["velocity"]) and np.array_equal(d["density"], ref["density"])
+        ck.check(same, f"{prec} processors {grid}: velocity and density bitwise equal to 1 rank "
+                 f"(max |du| {np.abs(d['velocity'] - ref['velocity']).max():.1e})")
+    # the precision really changes the state (else the checks above say nothing about it), by an
+    # amount of float rounding: relative to the flow speed, at most 400 steps of K roundings of
+    # the populations' deviations (K as above, with 19 populations for fp32's storage)
+    u64 = fields[("fp64", "1 1 1")]["velocity"]
+    dd = np.abs(ref["velocity"] - u64).max() / np.abs(u64).max()
+    bound = 400 * max(19, K[prec]) * EPS32
+    ck.check(0 < dd < bound, f"{prec} differs from fp64 by {dd:.1e} of max|u| (> 0, < {bound:.1e})")
+dx = np.abs(fields[("fp32x", "1 1 1")]["velocity"] - fields[("fp32", "1 1 1")]["velocity"]).max()
+ck.check(dx > 0, f"fp32x differs from fp32 (float arithmetic really used): max |du| {dx:.1e}")
 
-# --- restart, bit for bit within fp32; another precision refused -------------------------------
+# --- restart, bit for bit within fp32 and fp32x; another precision refused ---------------------
 nx, ny, nz, N = 8, 10, 4, 150
 fix = ("fix fl all bloodlb/fluid dx 1.0 tau 0.9 force 2e-6 0 0 init random 0.01 0.01 5 precision PREC "
        f"vtk {2*N} TAG\n")
 deform = "fix sh all deform 1 xy erate 4e-3 remap v\n"
-f32 = fix.replace("PREC", "fp32")
-run_lammps(a.lmp, a.workdir, HEADER + box(nx, ny, nz) + "timestep 1.0\n" + f32.replace("TAG", "rs_full") + deform
-           + f"thermo 50\nrun {2*N}\n", "rs_full")
-run_lammps(a.lmp, a.workdir, HEADER + box(nx, ny, nz) + "timestep 1.0\n" + f32.replace("TAG", "rs_first") + deform
-           + f"thermo 50\nrun {N}\nwrite_restart half32.restart\n", "rs_first")
-A = read_vti(f"{a.workdir}/rs_full.{2*N}.vti")
-for np_, grid in [(1, "1 1 1"), (2, "1 2 1")]:
-    tag = f"rs_second_np{np_}"
-    run_lammps(a.lmp, a.workdir, f"processors {grid}\nread_restart half32.restart\ncomm_modify cutoff 1.0\n"
-               + f32.replace(" init random 0.01 0.01 5", "").replace("TAG", tag) + deform
-               + f"thermo 50\nrun {N}\n", tag, np_)
-    B = read_vti(f"{a.workdir}/{tag}.{2*N}.vti")
-    ck.check(np.array_equal(A["velocity"], B["velocity"]) and np.array_equal(A["density"], B["density"]),
-             f"fp32 {tag}: restarted fields bitwise equal to the uninterrupted run")
-raw = open(os.path.join(a.workdir, "half32.restart"), "rb").read()
-at = raw.find(struct.pack("=d", 4.2428e9))
-meta = struct.unpack_from("=8d", raw, at + 40)
-ck.check(meta[7] == 1.0, f"the restart section records precision fp32 (meta {meta[7]})")
+for prec, code in (("fp32", 1.0), ("fp32x", 2.0)):
+    fp = fix.replace("PREC", prec)
+    run_lammps(a.lmp, a.workdir, HEADER + box(nx, ny, nz) + "timestep 1.0\n" + fp.replace("TAG", f"rs_full_{prec}")
+               + deform + f"thermo 50\nrun {2*N}\n", f"rs_full_{prec}")
+    run_lammps(a.lmp, a.workdir, HEADER + box(nx, ny, nz) + "timestep 1.0\n" + fp.replace("TAG", f"rs_first_{prec}")
+               + deform + f"thermo 50\nrun {N}\nwrite_restart half_{prec}.restart\n", f"rs_first_{prec}")
+    A = read_vti(f"{a.workdir}/rs_full_{prec}.{2*N}.vti")
+    for np_, grid in [(1, "1 1 1"), (2, "1 2 1")]:
+        tag = f"rs_second_{prec}_np{np_}"
+        run_lammps(a.lmp, a.workdir, f"processors {grid}\nread_restart half_{prec}.restart\ncomm_modify cutoff 1.0\n"
+                   + fp.replace(" init random 0.01 0.01 5", "").replace("TAG", tag) + deform
+                   + f"thermo 50\nrun {N}\n", tag, np_)
+        B = read_vti(f"{a.workdir}/{tag}.{2*N}.vti")
+        ck.check(np.array_equal(A["velocity"], B["velocity"]) and np.array_equal(A["density"], B["density"]),
+                 f"{prec} {tag}: restarted fields bitwise equal to the uninterrupted run")
+    raw = open(os.path.join(a.workdir, f"half_{prec}.restart"), "rb").read()
+    at = raw.find(struct.pack("=d", 4.2428e9))
+    meta = struct.unpack_from("=8d", raw, at + 40)
+    ck.check(meta[7] == code, f"the restart section records precision {prec} (meta {meta[7]})")
 run_lammps(a.lmp, a.workdir, HEADER + box(nx, ny, nz) + "timestep 1.0\n"
            + fix.replace("PREC", "fp64").replace("TAG", "rs64") + deform + "run 10\nwrite_restart r64.restart\n", "rs64")
 for np_ in (1, 2):
-    for f, prec, written in (("half32.restart", "fp64", "fp32"), ("r64.restart", "fp32", "fp64")):
+    for f, prec, written in (("half_fp32.restart", "fp64", "fp32"), ("r64.restart", "fp32", "fp64"),
+                             ("half_fp32x.restart", "fp32", "fp32x"), ("half_fp32.restart", "fp32x", "fp32")):
         tag = f"bad_{written}_as_{prec}_np{np_}"
         out = run_lammps(a.lmp, a.workdir, f"processors 1 {np_} 1\nread_restart {f}\ncomm_modify cutoff 1.0\n"
                          + fix.replace(" init random 0.01 0.01 5", "").replace("PREC", prec).replace("TAG", tag)
@@ -136,14 +155,16 @@ for np_ in (1, 2):
         ck.check(len(err) == 1 and f"written with 'precision {written}'" in err[0] and "Step" not in out,
                  f"{tag}: one ERROR naming the precision, no run: {err[0] if err else out[-300:]!r}")
 
-# --- coupled particles read the fp32 fluid through the sweep's velocity output ----------------
-# A particle pulled through the fluid (two-way: its force spread back), across ranks: fp32 gives
-# the same bits on 1 rank and on 1x2x1, and the fp64 trajectory to float rounding (the flow it
-# sees is a steady Stokes flow of deviations ~1e-4, each rounded to ~eps32 of itself per step)
+# --- coupled particles read the reduced-precision fluid through the sweep's velocity output ------
+# A particle pulled through the fluid (two-way: its force spread back), across ranks: fp32 and
+# fp32x give the same bits on 1 rank and on 1x2x1, and the fp64 trajectory to float rounding (the
+# flow it sees is a steady Stokes flow of deviations ~1e-4, each rounded to ~eps32 of itself per
+# step in fp32, K[fp32x] / K[fp32] times that in fp32x)
 L, steps = 16, 3000
 V = float(L) ** 3
 disp = {}
-for prec, np_, grid in (("fp64", 1, "1 1 1"), ("fp32", 1, "1 1 1"), ("fp32", 2, "1 2 1")):
+for prec, np_, grid in (("fp64", 1, "1 1 1"), ("fp32", 1, "1 1 1"), ("fp32", 2, "1 2 1"), ("fp32x", 1, "1 1 1"),
+                        ("fp32x", 2, "1 2 1")):
     tag = f"np_{prec}_{grid.replace(' ', '')}"
     out = run_lammps(a.lmp, a.workdir, f"""units lj
 atom_style atomic
@@ -169,10 +190,14 @@ run {steps}
 """, tag, np_)
     th = thermo(out)[0]
     disp[(prec, grid)] = (th["v_dx"][-1], th["v_dy"][-1], th["f_fl[2]"][-1])
-d32, d32b, d64 = disp[("fp32", "1 1 1")], disp[("fp32", "1 2 1")], disp[("fp64", "1 1 1")]
-# (the displacement; the fluid momentum is a sum over ranks, whose order depends on the grid)
-ck.check(d32[:2] == d32b[:2], f"fp32 two-way particle: 1 rank and 1x2x1 bitwise equal (dx {d32[0]!r} vs {d32b[0]!r})")
-rel = abs(d32[0] / d64[0] - 1)
-ck.check(d64[0] > 1.0 and rel < steps * EPS32, f"fp32 particle displacement {d32[0]:.9f} against fp64 "
-         f"{d64[0]:.9f}: relative {rel:.1e} < {steps * EPS32:.1e}")
+d64 = disp[("fp64", "1 1 1")]
+for prec in REDUCED:
+    d32, d32b = disp[(prec, "1 1 1")], disp[(prec, "1 2 1")]
+    # (the displacement; the fluid momentum is a sum over ranks, whose order depends on the grid)
+    ck.check(d32[:2] == d32b[:2], f"{prec} two-way particle: 1 rank and 1x2x1 bitwise equal "
+             f"(dx {d32[0]!r} vs {d32b[0]!r})")
+    rel = abs(d32[0] / d64[0] - 1)
+    tol = steps * EPS32 * K[prec] / K["fp32"]
+    ck.check(d64[0] > 1.0 and rel < tol, f"{prec} particle displacement {d32[0]:.9f} against fp64 "
+             f"{d64[0]:.9f}: relative {rel:.1e} < {tol:.1e}")
 ck.finish()
