@@ -12,7 +12,10 @@ and, for each reduced population precision (--precisions, fix bloodlb/fluid's `p
 keyword), one more, measured side by side with the reference FP64 (the two runs alternate):
   bench <case>-<precision>: mlups=<x> speedup_vs_fp64=<y> bytes_per_update=<b> cpu_speedup_vs_fp64=<c>
 (c: the ratio of loop time x CPU share, the time each run had its core; on a shared machine the
-wall-clock ratio y also measures what the other processes did)
+wall-clock ratio y also measures what the other processes did). With --baseline <lmp> (e.g. a
+copy of main's build/lmp), that binary's FP64 run alternates with the others too, and
+  bench <case>-baseline: mlups=<x> speedup_vs_baseline=<y> cpu_speedup_vs_baseline=<c>
+compares this build's FP64 with it (before/after in the same run).
 MLUPS = nodes * steps / loop time / 1e6, from LAMMPS's "Loop time of T on N procs for S steps"
 line of the last (timed) run; a short run before it is warm-up. Each LAMMPS measurement is
 repeated (--repeat) and the fastest counts, as this shared VM has shown 30% swings between
@@ -36,7 +39,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO / "python"))
 import bloodlb  # noqa: E402  (the MPI environment, shared with the tests and examples)
-BYTES_PER_VALUE = {"fp64": 8, "fp32": 4}
+BYTES_PER_VALUE = {"fp64": 8, "fp32": 4, "fp32x": 4}
 BYTES_PER_NODE_UPDATE = 19 * BYTES_PER_VALUE["fp64"] * 2
 # 2-rank cases on each processor grid: name_npP_AxBxC sets `processors A B C` (without it,
 # LAMMPS picks the grid)
@@ -79,10 +82,11 @@ def section_res(names):
             for name in names}
 
 
-def run_timed(args, ranks, inp, steps, log, rundir, sections):
-    """Run input file `inp` (a Path in rundir) on `ranks`; the loop time of its last run, the
-    average over ranks of each section in `sections` (from section_res), atom count and CPU use."""
-    out = run_mpi(args, ranks, [str(args.lmp), "-in", inp.name, "-log", "none"], log, rundir)
+def run_timed(args, ranks, inp, steps, log, rundir, sections, lmp=None):
+    """Run input file `inp` (a Path in rundir) on `ranks` (with binary lmp, default args.lmp); the
+    loop time of its last run, the average over ranks of each section in `sections` (from
+    section_res), atom count and CPU use."""
+    out = run_mpi(args, ranks, [str(lmp or args.lmp), "-in", inp.name, "-log", "none"], log, rundir)
     loops = LOOP_RE.findall(out)
     if not loops:
         raise RunError(f"no 'Loop time' line (log: {log})")
@@ -175,20 +179,23 @@ def run_mpi(args, ranks, cmd, log_path, cwd):
 
 
 def run_lammps(args, ranks, variants, steps, rundir):
-    """variants: (input text, stem) pairs, run in turn args.repeat times (A B A B ...: variants
-    compared with each other see the same load). Per variant: the loop time of the last run,
-    best and worst over the repeats, and the lowest CPU use (%) of its timed runs."""
+    """variants: (input text, stem) pairs, or (input text, stem, lmp binary), run in turn
+    args.repeat times (A B A B ...: variants compared with each other see the same load). Per
+    variant: the loop time of the last run, best and worst over the repeats, and the lowest CPU
+    use (%) of its timed runs."""
     inps = []
-    for text, stem in variants:
+    for v in variants:
+        text, stem = v[0], v[1]
         inps.append(rundir / f"in.{stem}")
         inps[-1].write_text(text)
     times = [[] for _ in variants]
     cpu = [[] for _ in variants]
     cpu_times = [[] for _ in variants]
     for i in range(args.repeat):
-        for v, (inp, (_, stem)) in enumerate(zip(inps, variants)):
+        for v, (inp, var) in enumerate(zip(inps, variants)):
+            stem = var[1]
             log = rundir / (f"{stem}.log" if args.repeat == 1 else f"{stem}.{i + 1}.log")
-            t, _, _, c = run_timed(args, ranks, inp, steps, log, rundir, {})
+            t, _, _, c = run_timed(args, ranks, inp, steps, log, rundir, {}, var[2] if len(var) > 2 else None)
             times[v].append(t)
             if not math.isnan(c):
                 cpu[v].append(c)
@@ -247,7 +254,9 @@ def main():
     ap.add_argument("--quick", action="store_true", help="several times fewer steps (smoke test)")
     ap.add_argument("--cases", default=",".join(DEFAULT_CASES),
                     help="comma-separated NXxNYxNZ_npN list (default: %(default)s)")
-    ap.add_argument("--precisions", default="fp32",
+    ap.add_argument("--baseline", type=Path,
+                    help="another lmp (e.g. main's) whose FP64 runs alternate with this build's: before/after")
+    ap.add_argument("--precisions", default="fp32,fp32x",
                     help="comma-separated reduced precisions measured against fp64, or 'none' "
                          "(default: %(default)s)")
     ap.add_argument("--repeat", type=int,
@@ -298,6 +307,12 @@ def main():
     snapshot = rundir / "lmp"
     shutil.copy2(args.lmp, snapshot)
     lmp_built, args.lmp = args.lmp, snapshot
+    baseline = None
+    if args.baseline:
+        if not os.access(args.baseline, os.X_OK):
+            sys.exit(f"run_fluid: --baseline {args.baseline} is not an executable")
+        baseline = rundir / "lmp_baseline"
+        shutil.copy2(args.baseline, baseline)
 
     bloodlb_ok = has_bloodlb(args.lmp)
     if not bloodlb_ok:
@@ -328,13 +343,16 @@ def main():
         bw = timed(name, "copy_bandwidth", lambda: copy_bandwidth(args, ranks, rundir), math.nan)
         nan3 = (math.nan, math.nan, math.nan, math.nan)
         precs = ["fp64"] + precisions
-        ours = [nan3] * len(precs)
+        nvar = len(precs) + (1 if baseline else 0)
+        ours = [nan3] * nvar
         if bloodlb_ok:
-            ours = timed(name, f"bloodlb/fluid {'/'.join(precs)}, {steps} steps x {args.repeat}",
-                         lambda: run_lammps(args, ranks, [
-                             (bloodlb_input(nx, ny, nz, steps, grid, p), f"{name}.bloodlb" + ("" if p == "fp64" else f"-{p}"))
-                             for p in precs], steps, rundir),
-                         [nan3] * len(precs))
+            variants = [(bloodlb_input(nx, ny, nz, steps, grid, p), f"{name}.bloodlb" + ("" if p == "fp64" else f"-{p}"))
+                        for p in precs]
+            if baseline:
+                variants.append((bloodlb_input(nx, ny, nz, steps, grid, "fp64"), f"{name}.baseline", baseline))
+            ours = timed(name, f"bloodlb/fluid {'/'.join(precs)}{' + baseline' if baseline else ''}, "
+                               f"{steps} steps x {args.repeat}",
+                         lambda: run_lammps(args, ranks, variants, steps, rundir), [nan3] * nvar)
         t, t_worst, cpu, t_cpu = ours[0]
         key = (nx, ny, nz, ranks)
         if key not in lb_done:
@@ -358,7 +376,15 @@ def main():
         # the loop time times the CPU share is the time it ran, and the ratio of those is the
         # speed-up by CPU time (still subject to memory contention)
         reduced = {"cpu_mlups": fmt(nodes * steps / t_cpu / 1e6, 3)}
-        for p, (tp, tp_worst, _, tp_cpu) in zip(precs[1:], ours[1:]):
+        if baseline:
+            tb, tb_worst, _, tb_cpu = ours[len(precs)]
+            mb = nodes * steps / tb / 1e6
+            print(f"bench {name}-baseline: mlups={fmt(mb, 2)} speedup_vs_baseline={fmt(mlups / mb, 2)} "
+                  f"cpu_speedup_vs_baseline={fmt(tb_cpu / t_cpu, 2)}", flush=True)
+            reduced.update({"baseline_loop_time_s": fmt(tb, 6), "baseline_loop_time_worst_s": fmt(tb_worst, 6),
+                            "baseline_mlups": fmt(mb, 3), "speedup_vs_baseline": fmt(mlups / mb, 3),
+                            "cpu_speedup_vs_baseline": fmt(tb_cpu / t_cpu, 3)})
+        for p, (tp, tp_worst, _, tp_cpu) in zip(precs[1:], ours[1:len(precs)]):
             b = 19 * 2 * BYTES_PER_VALUE[p]
             mp = nodes * steps / tp / 1e6
             print(f"bench {name}-{p}: mlups={fmt(mp, 2)} speedup_vs_fp64={fmt(mp / mlups, 2)} "

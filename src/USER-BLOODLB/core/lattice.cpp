@@ -384,7 +384,7 @@ template <class S, class A> struct RowOut {
 // Population q of the node(s): relax (BGK, Guo forcing), store, and feed the x halo and the
 // velocity output. f + omega (feq - f), not (1-omega) f + omega feq: the latter's mass is off by
 // (1-omega) + omega - 1, a systematic rounding whenever that is not exactly 0.
-template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, class V, class O>
+template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O>
 [[gnu::always_inline]] inline void relax_one(V aq, const Macro<V> &m, O omega, O pref, V gx, V gy, V gz,
                                              RowOut<S, A> &ro)
 {
@@ -415,7 +415,7 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, cla
   }
   // periodic x halo (or face message): node 0's c_x = -1 populations are what node nx-1 pulls
   // from x = nx, node nx-1's c_x = +1 populations what node 0 pulls from x = -1
-  if constexpr (c[q][0] == -1) {
+  if constexpr (EDGE && c[q][0] == -1) {
     if (ro.lo) {
       if (ro.xwrap)
         d[ro.nx] = first;
@@ -423,7 +423,7 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, cla
         ro.cap_lo[crossing_pos(-1, q)] = first;
     }
   }
-  if constexpr (c[q][0] == 1) {
+  if constexpr (EDGE && c[q][0] == 1) {
     if (ro.hi) {
       if (ro.xwrap)
         d[-1] = end;
@@ -444,11 +444,13 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, cla
   }
 }
 
-template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, class V, class O, std::size_t... QS>
+// EDGE: the node(s) may hold the row's first or last node (ro.lo, ro.hi); the vectors inside a
+// row go through a copy of the body without those branches
+template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O, std::size_t... QS>
 [[gnu::always_inline]] inline void relax_all(const V (&a)[Q], const Macro<V> &m, O omega, O pref, V gx, V gy,
                                              V gz, RowOut<S, A> &ro, std::index_sequence<QS...>)
 {
-  (relax_one<QS, S, A, FMODE, NT, VOUT, TAIL>(a[QS], m, omega, pref, gx, gy, gz, ro), ...);
+  (relax_one<QS, S, A, FMODE, NT, VOUT, TAIL, EDGE>(a[QS], m, omega, pref, gx, gy, gz, ro), ...);
 }
 
 template <class S, class A, std::size_t... QS>
@@ -543,12 +545,15 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           ro.i = i;
           ro.lo = edges && i == 0;
           ro.hi = edges && i + L == nx;
+          V om = V{} + omega, pr = V{} + pref;
           if constexpr (PHASE) {
-            const V om = phase_omega<A>(ph + i, omega, omega_in);
-            relax_all<S, A, FMODE, NT, VOUT, false>(a, m, om, A(1) - A(0.5) * om, gx, gy, gz, ro, seq);
-          } else {
-            relax_all<S, A, FMODE, NT, VOUT, false>(a, m, omega, pref, gx, gy, gz, ro, seq);
+            om = phase_omega<A>(ph + i, omega, omega_in);
+            pr = A(1) - A(0.5) * om;
           }
+          if (ro.lo || ro.hi)
+            relax_all<S, A, FMODE, NT, VOUT, false, true>(a, m, om, pr, gx, gy, gz, ro, seq);
+          else
+            relax_all<S, A, FMODE, NT, VOUT, false, false>(a, m, om, pr, gx, gy, gz, ro, seq);
           if constexpr (VOUT) {
             const DV s = (DV{} + vscale) / ro.r;
             const DV vx = (ro.jx - 0.5 * gxd) * s, vy = (ro.jy - 0.5 * gyd) * s, vz = (ro.jz - 0.5 * gzd) * s;
@@ -599,9 +604,9 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         ro.last = 0;
         if constexpr (PHASE) {
           const V om = V{} + (ph[i] ? omega_in : omega);
-          relax_all<S, A, FMODE, NT, VOUT, true>(a, m, om, A(1) - A(0.5) * om, gx, gy, gz, ro, seq);
+          relax_all<S, A, FMODE, NT, VOUT, true, true>(a, m, om, A(1) - A(0.5) * om, gx, gy, gz, ro, seq);
         } else {
-          relax_all<S, A, FMODE, NT, VOUT, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
+          relax_all<S, A, FMODE, NT, VOUT, true, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
         }
         if constexpr (VOUT) {
           // in vectors like the vector path, for the same contraction into FMAs
