@@ -115,7 +115,12 @@ def main():
     ap.add_argument("--steps", type=int, default=1000000, help="steps of the drift runs (default %(default)s)")
     ap.add_argument("--bench-csv", default=os.path.join(os.path.dirname(__file__), "..", "build", "bench", "fluid.csv"))
     ap.add_argument("--workdir")
+    ap.add_argument("--precisions", default=",".join(PRECISIONS),
+                    help="comma-separated subset to run (table only; the figure needs all): %(default)s")
     a = ap.parse_args()
+    run_precs = [p for p in a.precisions.split(",") if p]
+    if any(p not in PRECISIONS for p in run_precs):
+        sys.exit(f"precision_chart: --precisions takes some of {','.join(PRECISIONS)}")
     if a.replot:
         with open(os.path.join(a.replot, "results.json")) as f:
             saved = json.load(f)
@@ -128,6 +133,7 @@ def main():
         wd = a.workdir or tempfile.mkdtemp(prefix="precision_chart_")
         os.makedirs(wd, exist_ok=True)
         lmp = os.path.abspath(a.lmp)
+        PRECISIONS[:] = run_precs
         res = {p: {} for p in PRECISIONS}
         for p in PRECISIONS:
             res[p]["couette"] = [couette(lmp, wd, p, U) for U in COUETTE_U]
@@ -156,6 +162,8 @@ def main():
         print("speed (bench/run_fluid.py, MLUPS):")
         for case, d in sp.items():
             print(f"  {case}: " + ", ".join(f"{p} {v:.1f}" for p, v in d.items()))
+    if len(PRECISIONS) < 3:
+        return
 
     import matplotlib
     matplotlib.use("Agg")

@@ -223,6 +223,9 @@ inline void store_nt(double *p, vd v) { *p = v; }
 inline void store_nt(float *p, vfh v) { *p = v; }
 #endif
 
+// values ahead of the loads that the sweep prefetches, per population stream
+constexpr int PREFETCH_AHEAD = 32;
+
 // The arithmetic type's vector (V, L lanes) and the same lanes in double (DV, velocity output).
 template <class A> struct Arith {
   using V = vd;
@@ -532,6 +535,9 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         ro.last = L - 1;
         for (; i + L <= nx; i += L) {
           V a[Q];
+          // 19 read streams are more than the hardware prefetchers follow at once: ask for each
+          // stream's lines a few ahead (distance measured, doc/benchmarks.rst)
+          for (int q = 0; q < Q; ++q) __builtin_prefetch(src[q] + i + PREFETCH_AHEAD, 0, 3);
           load_all<S, A>(src, (std::size_t) i, a, seq);
           // the force of these nodes, in double (the velocity output's) and in A
           DV gxd = DV{} + fc.g[0], gyd = DV{} + fc.g[1], gzd = DV{} + fc.g[2];
