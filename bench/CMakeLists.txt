@@ -33,7 +33,7 @@ target_link_libraries(indicator_bench PRIVATE bloodlb_core)
 target_compile_options(indicator_bench PRIVATE -O3 ${BLOODLB_ARCH_FLAGS})
 set_target_properties(indicator_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# The fluid kernel alone, FP64 against FP32 storage in thread CPU time (doc/benchmarks.rst);
+# The fluid kernel alone, FP64, FP32 and FP32X in thread CPU time (doc/benchmarks.rst);
 # by hand (build/kernel_bench).
 add_executable(kernel_bench kernel_bench.cpp)
 target_link_libraries(kernel_bench PRIVATE bloodlb_core)
