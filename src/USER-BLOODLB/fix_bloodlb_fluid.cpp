@@ -461,7 +461,7 @@ void FixBloodlbFluid::lb_step()
   if (force_field_)
     apply_force_field();
   else
-    forcing_.field[0] = forcing_.field[1] = forcing_.field[2] = nullptr;    // e.g. a restart's
+    forcing_.chunks = bloodlb::ForceChunks();    // e.g. a restart's
   const bloodlb::StepStats st = grid_->lattice().stream_collide(forcing_, velocity_output());
 
   double loc[2] = {(double) st.nbad, st.u2_max}, glob[2];
@@ -540,7 +540,7 @@ void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
         for (int i = 0; i < lat.nx(); ++i) {
           const std::size_t id = lat.idx(i, j, k);
           double F[3];
-          for (int c = 0; c < 3; ++c) F[c] = node_force(c, id);
+          for (int c = 0; c < 3; ++c) F[c] = node_force(c, i, j, k);
           lat.velocity_from_moments(id, F, uscale, u + ufield_->at(dec.lo(0) + i, j, k));
         }
   }
@@ -548,11 +548,6 @@ void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
   field_tilt_ = tilt;
   if (force_field_ && (!ffield_ || ffield_->halo() != field_halo_))
     ffield_ = std::make_unique<bloodlb::HaloField>(world, dec, field_halo_);
-  if (force_field_ && !nodeforce_) {
-    const std::size_t n = grid_->lattice().nodes_with_halo();
-    nodeforce_ = bloodlb::aligned_alloc_doubles(3 * n);
-    std::fill(nodeforce_.get(), nodeforce_.get() + 3 * n, 0.0);
-  }
 }
 
 void FixBloodlbFluid::request_force_field(const char *who)
@@ -562,52 +557,39 @@ void FixBloodlbFluid::request_force_field(const char *who)
   force_field_ = true;
 }
 
-double FixBloodlbFluid::node_force(int d, std::size_t id) const
+double FixBloodlbFluid::node_force(int d, int i, int j, int k) const
 {
-  return forcing_.g[d] + (forcing_.field[d] ? forcing_.field[d][id] : 0.0);
+  return bloodlb::node_force(forcing_, grid_->lattice(), d, i, j, k);
 }
 
-// Sum the spread forces over ranks and images and hand them to the collision as a force density.
-// Only the nodes the particles' forces reached are converted, and the last step's cleared: the
-// cost is the particles', not the lattice's.
+// Sum the spread forces over ranks and images and hand them to the collision as a force density,
+// held in the x chunks of the nodes the particles' forces reached: clearing, converting and
+// applying it cost what the particles touched, not the lattice.
 void FixBloodlbFluid::apply_force_field()
 {
   ffield_->reduce(field_tilt_ / dx_);
-  auto &lat = grid_->lattice();
+  const auto &lat = grid_->lattice();
   const int x0 = grid_->decomposition().lo(0);
   const double conv = lu_.force_density_to_lattice(1.0 / (dx_ * dx_ * dx_));
+  if (nodeforce_.n(0) != lat.nx() || nodeforce_.n(1) != lat.ny() || nodeforce_.n(2) != lat.nz())
+    nodeforce_.reset(lat.nx(), lat.ny(), lat.nz());
+  nodeforce_.clear();
+  runs_.clear();
+  ffield_->owned_runs(runs_);
+  for (std::size_t r = 0; r < runs_.size(); r += 4)
+    nodeforce_.mark(runs_[r] - x0, runs_[r + 1] - x0, runs_[r + 2], runs_[r + 3]);
+  nodeforce_.commit();
   const double *src = ffield_->data();
-  double *dst[3];
-  for (int c = 0; c < 3; ++c) {
-    dst[c] = nodeforce_.get() + c * lat.nodes_with_halo();
-    forcing_.field[c] = dst[c];
+  for (std::size_t r = 0; r < runs_.size(); r += 4) {
+    const int *run = &runs_[r];
+    const double *node = src + ffield_->at(run[0], run[2], run[3]);
+    for (int i = run[0]; i < run[1]; ++i, node += 3) {
+      const double f[3] = {node[0] * conv, node[1] * conv, node[2] * conv};
+      nodeforce_.set(i - x0, run[2], run[3], f);
+    }
   }
-  if (nodeforce_all_) {    // a new array, or a restart's
-    nodeforce_runs_.clear();
-    for (int k = 0; k < lat.nz(); ++k)
-      for (int j = 0; j < lat.ny(); ++j) nodeforce_runs_.insert(nodeforce_runs_.end(), {0, lat.nx(), j, k});
-    nodeforce_all_ = false;
-  }
-  // the last step's runs (overlapping runs make these assignments idempotent)
-  for (std::size_t r = 0; r < nodeforce_runs_.size(); r += 4) {
-    const int *run = &nodeforce_runs_[r];
-    for (int c = 0; c < 3; ++c)
-      std::fill(dst[c] + lat.idx(run[0], run[2], run[3]), dst[c] + lat.idx(run[1], run[2], run[3]), 0.0);
-  }
-  nodeforce_runs_.clear();
-  ffield_->owned_runs(nodeforce_runs_);
-  for (std::size_t r = 0; r < nodeforce_runs_.size(); r += 4) {
-    int *run = &nodeforce_runs_[r];
-    const double *row = src + ffield_->at(run[0], run[2], run[3]);
-    run[0] -= x0;
-    run[1] -= x0;
-    const std::size_t out = lat.idx(run[0], run[2], run[3]);
-    for (int i = 0; i < run[1] - run[0]; ++i)
-      for (int c = 0; c < 3; ++c) dst[c][out + i] = row[3 * i + c] * conv;
-  }
-  // no spread force on this rank's nodes: its sweep needs no per-node force (the uniform-force
-  // sweep is cheaper than reading a field of zeros)
-  if (nodeforce_runs_.empty()) forcing_.field[0] = forcing_.field[1] = forcing_.field[2] = nullptr;
+  // no spread force on this rank's nodes: the sweep has no per-node force at all
+  forcing_.chunks = nodeforce_.view();
 }
 
 void FixBloodlbFluid::reset_dt()
@@ -733,7 +715,7 @@ void FixBloodlbFluid::warn_mach()
         lat.moments(lat.idx(i, j, k), rho, jj);
         double u2 = 0.0;
         for (int d = 0; d < 3; ++d) {
-          const double u = (jj[d] - 0.5 * node_force(d, lat.idx(i, j, k))) / rho;
+          const double u = (jj[d] - 0.5 * node_force(d, i, j, k)) / rho;
           u2 += u * u;
         }
         if (u2 > mine.v) {
@@ -771,7 +753,7 @@ void FixBloodlbFluid::field_moments(std::vector<double> &out) const
         lat.moments(lat.idx(i, j, k), rho, jj);
         // stored populations are post-collision: J* = rho u + F/2 (Guo)
         out[m] = rho * rho0_;
-        for (int d = 0; d < 3; ++d) out[(d + 1) * n + m] = (jj[d] - 0.5 * node_force(d, lat.idx(i, j, k))) / rho * uscale;
+        for (int d = 0; d < 3; ++d) out[(d + 1) * n + m] = (jj[d] - 0.5 * node_force(d, i, j, k)) / rho * uscale;
       }
 }
 
@@ -792,7 +774,7 @@ void FixBloodlbFluid::compute_stats()
         double u2 = 0.0;
         loc[0] += m;
         for (int d = 0; d < 3; ++d) {
-          const double u = (jj[d] - 0.5 * node_force(d, lat.idx(i, j, k))) / rho * uscale;
+          const double u = (jj[d] - 0.5 * node_force(d, i, j, k)) / rho * uscale;
           loc[1 + d] += m * u;
           u2 += u * u;
         }
@@ -908,7 +890,7 @@ void FixBloodlbFluid::write_restart(FILE *fp)
     for (int k = 0; k < lat.nz(); ++k)
       for (int j = 0; j < lat.ny(); ++j)
         for (int i = 0; i < lat.nx(); ++i)
-          local[m++] = forcing_.field[d] ? forcing_.field[d][lat.idx(i, j, k)] : 0.0;
+          local[m++] = forcing_.chunks.mask ? nodeforce_.get(d, i, j, k) : 0.0;
   const std::size_t n_payload = (std::size_t) (Q + 3) * N_[0] * N_[1] * N_[2];
   const double bytes = bloodlb_restart::section_bytes(RESTART_META, n_payload);
   if (bytes > (double) INT_MAX)
@@ -965,22 +947,24 @@ void FixBloodlbFluid::restart(char *buf)
     for (int k = 0; k < lat.nz(); ++k)
       for (int j = 0; j < lat.ny(); ++j)
         for (int i = 0; i < lat.nx(); ++i) lat.set_stored(q, lat.idx(i, j, k), local[m++]);
-  bool any = false;
-  for (std::size_t r = m; r < local.size(); ++r) any = any || local[r] != 0.0;
-  int anyg = 0, anyl = any ? 1 : 0;
-  MPI_Allreduce(&anyl, &anyg, 1, MPI_INT, MPI_MAX, world);
-  if (anyg) {
-    const std::size_t n = lat.nodes_with_halo();
-    nodeforce_ = bloodlb::aligned_alloc_doubles(3 * n);
-    std::fill(nodeforce_.get(), nodeforce_.get() + 3 * n, 0.0);
-    nodeforce_all_ = true;    // the next conversion clears all of it
-    for (int d = 0; d < 3; ++d) {
-      forcing_.field[d] = nodeforce_.get() + d * n;
-      for (int k = 0; k < lat.nz(); ++k)
-        for (int j = 0; j < lat.ny(); ++j)
-          for (int i = 0; i < lat.nx(); ++i) nodeforce_[d * n + lat.idx(i, j, k)] = local[m++];
-    }
+  // the per-node force of the step that made the populations: the nodes that hold any
+  nodeforce_.reset(lat.nx(), lat.ny(), lat.nz());
+  const std::size_t nf = (std::size_t) lat.nx() * lat.ny() * lat.nz();
+  for (int pass = 0; pass < 2; ++pass) {
+    std::size_t at = m;
+    for (int k = 0; k < lat.nz(); ++k)
+      for (int j = 0; j < lat.ny(); ++j)
+        for (int i = 0; i < lat.nx(); ++i, ++at) {
+          const double f[3] = {local[at], local[at + nf], local[at + 2 * nf]};
+          if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) continue;
+          if (pass == 0)
+            nodeforce_.mark(i, i + 1, j, k);
+          else
+            nodeforce_.set(i, j, k, f);
+        }
+    if (pass == 0) nodeforce_.commit();
   }
+  forcing_.chunks = nodeforce_.view();
   initialised_ = true;
   state_dt_ = update->dt;
 }

@@ -16,6 +16,7 @@ FixStyle(bloodlb/fluid,FixBloodlbFluid);
 
 #include "bloodlb_grid.h"
 #include "bloodlb_halo_field.h"
+#include "force_chunks.h"
 #include "units.h"
 
 #include <memory>
@@ -133,13 +134,12 @@ class FixBloodlbFluid : public Fix {
   double field_tilt_ = 0.0;          // tilt the velocity field (and so the spreading) refers to
   bool force_field_ = false;
   std::unique_ptr<bloodlb::HaloField> ffield_;    // spread point forces (force units)
-  bloodlb::AlignedArray nodeforce_;  // the same, reduced, as lattice-layout force density
-  // where nodeforce_ may be non-zero: runs (i0, i1, j, k) of lattice indices; everywhere if
-  // nodeforce_all_
-  std::vector<int> nodeforce_runs_;
-  bool nodeforce_all_ = true;
+  // the same, reduced over ranks and images, as the sweep's force density (lattice units), held
+  // only in the x chunks the spread forces reached
+  bloodlb::ChunkedForce nodeforce_;
+  std::vector<int> runs_;    // owned rows the reduced field may hold force in (i0, i1, j, k)
   void apply_force_field();
-  double node_force(int d, std::size_t id) const;    // uniform + per-node, lattice units
+  double node_force(int d, int i, int j, int k) const;    // uniform + per-node, lattice units
   void report_bad_node();    // ends the run with an error
 };
 

@@ -215,6 +215,26 @@ template <typename T, int FMODE, typename O, std::size_t... QS>
   u2_o = u2;
 }
 
+// The collision under force mode FMODE: 0 none, 1 uniform, 2 per-node field; 3 chunks: the
+// Guo body where `guo` (a chunk that holds force, or any node under a uniform force), the
+// force-free one elsewhere. Where the force is zero both bodies give the same bits (every Guo
+// term is a product with a zero component), so the chunks change the cost, not the result.
+template <int FMODE, typename T, typename O>
+[[gnu::always_inline]] inline void collide_mode(bool guo, const T (&fq)[Q], T (&out)[Q], T &rho, T &u2, O omega,
+                                                O pref, T gx, T gy, T gz)
+{
+  const auto seq = std::make_index_sequence<Q>{};
+  if constexpr (FMODE == 3) {
+    if (guo)
+      collide_node<T, 1>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+    else
+      collide_node<T, 0>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+  } else {
+    (void) guo;
+    collide_node<T, FMODE>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+  }
+}
+
 // Moments of the post-collision populations for the velocity output, summed in the order of
 // Lattice::moments (q = 0..18, left to right) so that both give the same bits.
 template <typename T, std::size_t... QS>
@@ -365,6 +385,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   const double omega = fc.omega;
   const double pref = 1.0 - 0.5 * omega;
   const double omega_in = fc.omega_in;
+  const bool uniform = fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0;    // (FMODE 3)
   const int nx = n_[0], ny = n_[1], nz = n_[2];
   double rmin = 1e300, u2max = 0.0;
   long nbad = 0;
@@ -394,6 +415,9 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
       const double *fx = FMODE == 2 ? fc.field[0] + base : nullptr;
       const double *fy = FMODE == 2 ? fc.field[1] + base : nullptr;
       const double *fz = FMODE == 2 ? fc.field[2] + base : nullptr;
+      const std::size_t row = (std::size_t) k * ny + j;
+      const std::uint64_t *cmask = FMODE == 3 ? fc.chunks.mask + row * fc.chunks.words : nullptr;
+      const double *cval = FMODE == 3 ? fc.chunks.value + 3 * W * fc.chunks.start[row] : nullptr;
       const unsigned char *ph = PHASE ? fc.phase + base : nullptr;
       // position of row (j,k) in an x face message, whose rows run over y = -1..ny
       double *cap_lo = xcap ? xcap_[0].data() + ((std::size_t) k * (ny + 2) + j + 1) * 5 : nullptr;
@@ -423,11 +447,22 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
             gy += load(fy + i);
             gz += load(fz + i);
           }
+          bool guo = uniform;
+          if constexpr (FMODE == 3) {
+            const int c = i / W;
+            if ((cmask[c >> 6] >> (c & 63)) & 1) {
+              gx += load(cval);
+              gy += load(cval + W);
+              gz += load(cval + 2 * W);
+              cval += 3 * W;
+              guo = true;
+            }
+          }
           if constexpr (PHASE) {
             const vd om = phase_omega(ph + i, vd{} + omega, vd{} + omega_in);
-            collide_node<vd, FMODE>(fq, out, rho, u2, om, 1.0 - 0.5 * om, gx, gy, gz, seq);
+            collide_mode<FMODE>(guo, fq, out, rho, u2, om, 1.0 - 0.5 * om, gx, gy, gz);
           } else {
-            collide_node<vd, FMODE>(fq, out, rho, u2, omega, pref, gx, gy, gz, seq);
+            collide_mode<FMODE>(guo, fq, out, rho, u2, omega, pref, gx, gy, gz);
           }
           vstore<S> sv[Q];
           to_store_all<S>(out, sv, seq);
@@ -494,12 +529,23 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           sgy += fy[i];
           sgz += fz[i];
         }
+        bool guo = uniform;
+        if constexpr (FMODE == 3) {
+          const int c = i / W, lane = i % W;
+          if ((cmask[c >> 6] >> (c & 63)) & 1) {
+            sgx += cval[lane];
+            sgy += cval[W + lane];
+            sgz += cval[2 * W + lane];
+            if (lane == W - 1 || i == nx - 1) cval += 3 * W;
+            guo = true;
+          }
+        }
         const vd gx = vd{} + sgx, gy = vd{} + sgy, gz = vd{} + sgz;
         if constexpr (PHASE) {
           const vd om = vd{} + (ph[i] ? omega_in : omega);
-          collide_node<vd, FMODE>(fq, vout, vrho, vu2, om, 1.0 - 0.5 * om, gx, gy, gz, seq);
+          collide_mode<FMODE>(guo, fq, vout, vrho, vu2, om, 1.0 - 0.5 * om, gx, gy, gz);
         } else {
-          collide_node<vd, FMODE>(fq, vout, vrho, vu2, omega, pref, gx, gy, gz, seq);
+          collide_mode<FMODE>(guo, fq, vout, vrho, vu2, omega, pref, gx, gy, gz);
         }
         S out[Q];
         for (int q = 0; q < Q; ++q) out[q] = Storage<S>::from_f(lane0(vout[q]), w[q]);
@@ -555,11 +601,33 @@ template <class S, int FMODE, bool NT> StepStats Lattice::sweep_phase(const Forc
 
 template <class S> StepStats Lattice::sweep_precision(const Forcing &fc, const VelocityOut *vo)
 {
+  if (fc.chunks.mask) return nt_ ? sweep_phase<S, 3, true>(fc, vo) : sweep_phase<S, 3, false>(fc, vo);
   if (fc.field[0] || fc.field[1] || fc.field[2])
     return nt_ ? sweep_phase<S, 2, true>(fc, vo) : sweep_phase<S, 2, false>(fc, vo);
   if (fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0)
     return nt_ ? sweep_phase<S, 1, true>(fc, vo) : sweep_phase<S, 1, false>(fc, vo);
   return nt_ ? sweep_phase<S, 0, true>(fc, vo) : sweep_phase<S, 0, false>(fc, vo);
+}
+
+int Lattice::chunk_width() { return W; }
+
+double node_force(const Forcing &fc, const Lattice &lat, int d, int i, int j, int k)
+{
+  double f = fc.g[d];
+  if (fc.field[d]) f += fc.field[d][lat.idx(i, j, k)];
+  const ForceChunks &ch = fc.chunks;
+  if (ch.mask) {
+    const int Wc = Lattice::chunk_width(), c = i / Wc;
+    const std::size_t row = (std::size_t) k * lat.ny() + j;
+    const std::uint64_t *m = ch.mask + row * ch.words;
+    if ((m[c >> 6] >> (c & 63)) & 1) {
+      std::size_t rank = 0;    // flagged chunks of the row before c
+      for (int w = 0; w < (c >> 6); ++w) rank += (std::size_t) __builtin_popcountll(m[w]);
+      rank += (std::size_t) __builtin_popcountll(m[c >> 6] & ((std::uint64_t{1} << (c & 63)) - 1));
+      f += ch.value[3 * Wc * (ch.start[row] + rank) + d * Wc + i % Wc];
+    }
+  }
+  return f;
 }
 
 StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
@@ -568,6 +636,8 @@ StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
     throw std::invalid_argument("velocity output needs all three components");
   if ((fc.field[0] || fc.field[1] || fc.field[2]) && !(fc.field[0] && fc.field[1] && fc.field[2]))
     throw std::invalid_argument("force field needs all three components");
+  if (fc.chunks.mask && (fc.field[0] || !fc.chunks.start || !fc.chunks.value || fc.chunks.words < (n_[0] + 64 * W - 1) / (64 * W)))
+    throw std::invalid_argument("force chunks: incomplete, or given together with a force field");
   return prec_ == Precision::FP32 ? sweep_precision<float>(fc, vo) : sweep_precision<double>(fc, vo);
 }
 

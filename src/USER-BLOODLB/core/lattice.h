@@ -12,6 +12,7 @@
 #include "d3q19.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <memory>
@@ -59,11 +60,26 @@ template <> struct Storage<float> {
   static float from_f(double f, double w) { return (float) (f - w); }
 };
 
+// A per-node force density held only where there is any (forces spread by coupled particles
+// reach a few nodes each): every interior x row (j,k) is cut into chunks of
+// Lattice::chunk_width() nodes (the sweep's vector width), and only the chunks that hold force
+// carry values, so the sweep reads and applies a per-node force there and nowhere else. Row
+// r = k*ny + j: bit c%64 of mask[r*words + c/64] is set when chunk c holds force; the row's
+// flagged chunks follow each other from value + 3*W*start[r] (W = chunk_width()), each as W x
+// components, then W y, then W z. Built by ChunkedForce (core/force_chunks.h).
+struct ForceChunks {
+  int words = 0;
+  const std::uint64_t *mask = nullptr;    // nullptr: no per-node force
+  const std::size_t *start = nullptr;
+  const double *value = nullptr;
+};
+
 // What the collision needs besides the populations.
 struct Forcing {
   double omega = 1.0;              // 1/tau
   double g[3] = {0.0, 0.0, 0.0};   // uniform force density (lattice units)
   const double *field[3] = {nullptr, nullptr, nullptr};    // optional per-node force density
+  ForceChunks chunks;    // or the same held by chunks (not both)
   // Viscosity contrast (optional): a phase byte per node in the populations' layout (idx()),
   // 0 relaxes with omega, 1 with omega_in, and the Guo prefactor 1 - omega/2 follows the node's
   // rate. Without it the sweep has no per-node rate at all.
@@ -98,6 +114,9 @@ class Lattice {
   static constexpr int XPAD = 8;    // interior x starts at a multiple of 8 doubles
 
   Lattice(int nx, int ny, int nz, Precision precision = Precision::FP64);
+
+  // nodes per chunk of ForceChunks
+  static int chunk_width();
 
   Precision precision() const { return prec_; }
   std::size_t bytes_per_update() const { return 2 * Q * bytes_per_value(prec_); }
@@ -199,5 +218,8 @@ class Lattice {
   bool streaming_stores() const { return nt_; }
   void face_ranges(int dim, int lo[3], int hi[3]) const;
 };
+
+// The force density of the sweep `fc` at interior node (i,j,k): uniform + per-node (field or chunks).
+double node_force(const Forcing &fc, const Lattice &lat, int d, int i, int j, int k);
 
 }    // namespace bloodlb

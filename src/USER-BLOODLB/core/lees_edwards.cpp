@@ -69,14 +69,14 @@ void le_pack(const Lattice &lat, int side, double V, int i0, int i1, double *out
   double fn[Q], F[3] = {0.0, 0.0, 0.0};
   if (force)
     for (int d = 0; d < 3; ++d) F[d] = force->g[d];
-  const bool field = force && (force->field[0] || force->field[1] || force->field[2]);
+  const bool field = force && (force->field[0] || force->field[1] || force->field[2] || force->chunks.mask);
   std::size_t m = 0;
   for (int k = 0; k < lat.nz(); ++k) {
     const std::size_t row = lat.idx(0, j, k);
     for (int i = i0; i < i1; ++i) {
       for (int q = 0; q < Q; ++q) fn[q] = lat.population(q, row + i);
       if (field)
-        for (int d = 0; d < 3; ++d) F[d] = force->g[d] + (force->field[d] ? force->field[d][row + i] : 0.0);
+        for (int d = 0; d < 3; ++d) F[d] = node_force(*force, lat, d, i, j, k);
       if (side)
         boost_t<1>(fn, F, V, out + m, std::make_index_sequence<Q>{});
       else

@@ -1,0 +1,177 @@
+// Sparse per-node force (ForceChunks, ChunkedForce): the sweep with the force held in chunks
+// gives bitwise the populations and velocity output of the sweep with the same force as a dense
+// per-node field, in every variant (storage precision, streaming stores, uniform force, the
+// contrast's per-node rate, a row tail, more than 64 chunks per row), and the builder keeps,
+// clears and reports what it was given.
+#include "force_chunks.h"
+#include "lattice.h"
+#include "lees_edwards.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace bloodlb;
+
+namespace {
+void randomise(Lattice &L, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int k = 0; k < L.nz(); ++k)
+    for (int j = 0; j < L.ny(); ++j)
+      for (int i = 0; i < L.nx(); ++i) {
+        const double u[3] = {0.05 * U(gen), 0.05 * U(gen), 0.05 * U(gen)};
+        L.set_equilibrium(i, j, k, 1.0 + 0.05 * U(gen), u);
+        for (int q = 1; q < Lattice::Q; ++q)    // a non-equilibrium part: collisions do real work
+          L.set_population(q, L.idx(i, j, k), L.population(q, L.idx(i, j, k)) * (1.0 + 1e-3 * U(gen)));
+      }
+}
+
+struct Point {
+  int i, j, k;
+  double f[3];
+};
+
+// a few point forces (some at x = 0 and nx-1, some in one chunk, one exactly zero), as spread
+// by particles
+std::vector<Point> points(int nx, int ny, int nz, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> U(-1e-3, 1e-3);
+  std::vector<Point> p;
+  for (int n = 0; n < 12; ++n)
+    p.push_back({(int) (gen() % nx), (int) (gen() % ny), (int) (gen() % nz), {U(gen), U(gen), U(gen)}});
+  p.push_back({0, 0, 0, {U(gen), U(gen), U(gen)}});
+  p.push_back({nx - 1, ny - 1, nz - 1, {U(gen), U(gen), U(gen)}});
+  p.push_back({nx - 2, ny - 1, nz - 1, {U(gen), U(gen), U(gen)}});
+  p.push_back({1, 1, 1, {0.0, 0.0, 0.0}});
+  return p;
+}
+}    // namespace
+
+TEST(ForceChunks, SweepEqualsDenseFieldBitwise)
+{
+  // nx 13: vector body and a tail; 16: whole chunks; 600: more than 64 chunks of 8 in a row
+  for (int nx : {13, 16, 600})
+    for (Precision prec : {Precision::FP64, Precision::FP32})
+      for (int variant = 0; variant < 4; ++variant) {
+        const bool uniform = variant & 1, phase = variant & 2;
+        const int ny = nx == 600 ? 3 : 5, nz = 4;
+        Lattice A(nx, ny, nz, prec), B(nx, ny, nz, prec);
+        A.set_streaming_stores(variant == 1);
+        B.set_streaming_stores(variant == 1);
+        randomise(A, 7 + nx);
+        randomise(B, 7 + nx);
+        Forcing fa, fb;
+        fa.omega = fb.omega = 1.0 / 0.83;
+        fa.omega_in = fb.omega_in = 1.0 / 2.3;
+        if (uniform) {
+          fa.g[0] = fb.g[0] = 3e-5;
+          fa.g[2] = fb.g[2] = -1e-5;
+        }
+        std::vector<unsigned char> ph(A.nodes_with_halo(), 0);
+        if (phase) {
+          for (std::size_t n = 0; n < ph.size(); n += 3) ph[n] = 1;
+          fa.phase = fb.phase = ph.data();
+        }
+        std::vector<double> dense[3];
+        for (auto &v : dense) v.assign(A.nodes_with_halo(), 0.0);
+        ChunkedForce cf;
+        cf.reset(nx, ny, nz);
+        const auto pts = points(nx, ny, nz, 3 + variant);
+        for (const auto &p : pts) cf.mark(p.i, p.i + 1, p.j, p.k);
+        cf.mark(nx - 3, nx + 5, 0, 0);    // a run past the row's end is clipped
+        cf.commit();
+        for (const auto &p : pts) {
+          cf.set(p.i, p.j, p.k, p.f);
+          for (int d = 0; d < 3; ++d) dense[d][A.idx(p.i, p.j, p.k)] = p.f[d];
+        }
+        for (int d = 0; d < 3; ++d) fa.field[d] = dense[d].data();
+        fb.chunks = cf.view();
+        ASSERT_NE(fb.chunks.mask, nullptr);
+        for (const auto &p : pts)
+          for (int d = 0; d < 3; ++d) {
+            ASSERT_EQ(node_force(fb, B, d, p.i, p.j, p.k), node_force(fa, A, d, p.i, p.j, p.k));
+            ASSERT_EQ(cf.get(d, p.i, p.j, p.k), dense[d][A.idx(p.i, p.j, p.k)]);
+          }
+        ASSERT_EQ(node_force(fb, B, 0, 2, 2, 2), fb.g[0]);
+        // velocity output into the halo field's layout (components of a node together)
+        const std::size_t sy = 3 * (nx + 4), sz = sy * (ny + 2), nu = sz * (nz + 2);
+        std::vector<double> ua(nu, std::nan("")), ub(nu, std::nan(""));
+        VelocityOut va, vb;
+        for (int c = 0; c < 3; ++c) {
+          va.u[c] = ua.data() + 3 + c;
+          vb.u[c] = ub.data() + 3 + c;
+        }
+        va.sx = vb.sx = 3;
+        va.sy = vb.sy = sy;
+        va.sz = vb.sz = sz;
+        std::vector<double> s1, s2;
+        for (int step = 0; step < 2; ++step) {    // the second step streams the forced nodes' effect
+          // sheared images: the Lees-Edwards boost reads the last sweep's per-node force too
+          exchange_periodic_le(A, 2.3, 0.01, s1, &fa);
+          exchange_periodic_le(B, 2.3, 0.01, s2, &fb);
+          A.stream_collide(fa, &va);
+          B.stream_collide(fb, &vb);
+        }
+        for (int k = 0; k < nz; ++k)
+          for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+              for (int q = 0; q < Lattice::Q; ++q)
+                ASSERT_EQ(A.stored(q, A.idx(i, j, k)), B.stored(q, B.idx(i, j, k)))
+                    << "nx=" << nx << " prec=" << (int) prec << " variant=" << variant << " node " << i << "," << j
+                    << "," << k << " q=" << q;
+        for (std::size_t n = 0; n < nu; ++n)
+          ASSERT_TRUE(ua[n] == ub[n] || (std::isnan(ua[n]) && std::isnan(ub[n]))) << "velocity entry " << n;
+        // and the force acted: without it the state differs
+        Lattice C(nx, ny, nz, prec);
+        randomise(C, 7 + nx);
+        Forcing fc = fb;
+        fc.chunks = ForceChunks();
+        std::vector<double> s3;
+        for (int step = 0; step < 2; ++step) {
+          exchange_periodic_le(C, 0.0, 0.0, s3);
+          C.stream_collide(fc);
+        }
+        const auto &p = pts[0];
+        EXPECT_NE(C.stored(1, C.idx(p.i, p.j, p.k)), B.stored(1, B.idx(p.i, p.j, p.k)));
+      }
+}
+
+TEST(ForceChunks, BuilderKeepsClearsAndRejects)
+{
+  const int W = Lattice::chunk_width();
+  ChunkedForce cf;
+  cf.reset(37, 4, 3);
+  EXPECT_TRUE(cf.empty());
+  cf.commit();
+  EXPECT_EQ(cf.view().mask, nullptr);    // nothing marked: no per-node force at all
+  cf.clear();
+  cf.mark(2, 4, 1, 2);     // one or two chunks, depending on W
+  cf.mark(3, 4, 1, 2);     // overlap
+  cf.mark(36, 37, 3, 2);   // the row's last node, another row
+  cf.mark(0, 1, 4, 0);     // j out of range: ignored
+  cf.commit();
+  const std::size_t expect = (std::size_t) ((3 / W) - (2 / W) + 1) + 1;
+  EXPECT_EQ(cf.chunks(), expect);
+  const double f[3] = {1.0, 2.0, 3.0};
+  cf.set(3, 1, 2, f);
+  EXPECT_EQ(cf.get(1, 3, 1, 2), 2.0);
+  EXPECT_EQ(cf.get(1, 2, 1, 2), 0.0);    // in a marked run, not set
+  EXPECT_THROW(cf.set(20, 0, 0, f), std::logic_error);    // not marked
+  EXPECT_THROW(cf.mark(0, 1, 0, 0), std::logic_error);    // after commit
+  cf.clear();
+  EXPECT_TRUE(cf.empty());
+  cf.commit();
+  EXPECT_EQ(cf.view().mask, nullptr);
+  EXPECT_EQ(cf.get(1, 3, 1, 2), 0.0);
+  // a second build after the clear holds only its own chunks
+  cf.clear();
+  cf.mark(30, 31, 0, 0);
+  cf.commit();
+  EXPECT_EQ(cf.chunks(), 1u);
+  EXPECT_EQ(cf.get(1, 3, 1, 2), 0.0);
+}
