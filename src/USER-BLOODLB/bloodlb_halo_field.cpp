@@ -38,7 +38,8 @@ HaloField::HaloField(MPI_Comm comm, const Decomposition &dec, int H) : comm_(com
   if (!fits(dec, H)) throw std::invalid_argument("HaloField: a rank has fewer nodes than halo layers");
   n_[0] = dec.N[0];
   for (int d = 1; d < 3; ++d) n_[d] = dec.count(d);
-  NX_ = n_[0] + 2 * H;
+  XP_ = H + (8 - (dec.lo(0) + H) % 8) % 8;
+  NX_ = (XP_ + n_[0] + H + 7) / 8 * 8;
   NY_ = n_[1] + 2 * H;
   NZ_ = n_[2] + 2 * H;
   u_.assign(3 * NX_ * NY_ * NZ_, 0.0);
@@ -455,6 +456,22 @@ bool HaloField::stencil(coupling::Kernel k, const double s[3], coupling::AxisSte
 void HaloField::interpolate(const coupling::AxisStencil &st, double u[3]) const
 {
   coupling::interpolate(st, u_.data() + at(0, 0, 0), (std::ptrdiff_t) NX_, (std::ptrdiff_t) (NX_ * NY_), u);
+}
+
+void HaloField::prefetch(const coupling::AxisStencil &st, bool write) const
+{
+  const std::size_t len = 3 * (std::size_t) st.n - 1;
+  for (int c = 0; c < st.n; ++c)
+    for (int b = 0; b < st.n; ++b) {
+      const double *row = u_.data() + at(st.lo[0], st.lo[1] + b, st.lo[2] + c);
+      if (write) {
+        __builtin_prefetch(row, 1);
+        __builtin_prefetch(row + len, 1);
+      } else {
+        __builtin_prefetch(row, 0);
+        __builtin_prefetch(row + len, 0);
+      }
+    }
 }
 
 void HaloField::spread(const coupling::AxisStencil &st, const double f[3])

@@ -33,7 +33,7 @@ class HaloField {
   // node (i,j,k), i the global x index -H .. Nx+H-1, j and k local -H .. n+H-1: its first component
   std::size_t at(int i, int j, int k) const
   {
-    return 3 * ((std::size_t) (i + H_) + NX_ * ((std::size_t) (j + H_) + NY_ * (std::size_t) (k + H_)));
+    return 3 * ((std::size_t) (i + XP_) + NX_ * ((std::size_t) (j + H_) + NY_ * (std::size_t) (k + H_)));
   }
   // where the fluid sweep writes the interior velocities (Lattice::stream_collide)
   VelocityOut interior_output(double scale);
@@ -61,12 +61,19 @@ class HaloField {
   // s[2] local); false if it reaches beyond the halo (NaN included).
   bool stencil(coupling::Kernel k, const double s[3], coupling::AxisStencil &st) const;
   void interpolate(const coupling::AxisStencil &st, double u[3]) const;
+  // Ask the memory system for the stencil's lines ahead of interpolate or spread: after a fluid
+  // sweep they are in memory only, and a few points' misses in flight at once cost little more
+  // than one.
+  void prefetch(const coupling::AxisStencil &st, bool write) const;
   void spread(const coupling::AxisStencil &st, const double f[3]);
 
  private:
   MPI_Comm comm_;
   Decomposition dec_;
   int H_, n_[3];
+  // x index i is stored at i + XP_ of rows of NX_ nodes, both chosen so that the rank's own
+  // nodes start every row on a 64-byte line (the sweep then streams its velocity output)
+  int XP_;
   std::size_t NX_, NY_, NZ_;
   AlignedVector u_;
   std::vector<double> sbuf_[2], rbuf_[2];

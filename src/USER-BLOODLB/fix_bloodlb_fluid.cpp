@@ -576,17 +576,24 @@ void FixBloodlbFluid::apply_force_field()
   nodeforce_.clear();
   runs_.clear();
   ffield_->owned_runs(runs_);
-  for (std::size_t r = 0; r < runs_.size(); r += 4)
-    nodeforce_.mark(runs_[r] - x0, runs_[r + 1] - x0, runs_[r + 2], runs_[r + 3]);
-  nodeforce_.commit();
+  // the runs are where force may be (whole halo layers the reduce added to, say): only nodes
+  // that hold some get a chunk
   const double *src = ffield_->data();
-  for (std::size_t r = 0; r < runs_.size(); r += 4) {
-    const int *run = &runs_[r];
-    const double *node = src + ffield_->at(run[0], run[2], run[3]);
-    for (int i = run[0]; i < run[1]; ++i, node += 3) {
-      const double f[3] = {node[0] * conv, node[1] * conv, node[2] * conv};
-      nodeforce_.set(i - x0, run[2], run[3], f);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t r = 0; r < runs_.size(); r += 4) {
+      const int *run = &runs_[r];
+      const double *node = src + ffield_->at(run[0], run[2], run[3]);
+      for (int i = run[0]; i < run[1]; ++i, node += 3) {
+        if (node[0] == 0.0 && node[1] == 0.0 && node[2] == 0.0) continue;
+        if (pass == 0) {
+          nodeforce_.mark(i - x0, i - x0 + 1, run[2], run[3]);
+        } else {
+          const double f[3] = {node[0] * conv, node[1] * conv, node[2] * conv};
+          nodeforce_.set(i - x0, run[2], run[3], f);
+        }
+      }
     }
+    if (pass == 0) nodeforce_.commit();
   }
   // no spread force on this rank's nodes: the sweep has no per-node force at all
   forcing_.chunks = nodeforce_.view();

@@ -211,14 +211,33 @@ void FixBloodlbNP::initial_integrate(int /*vflag*/)
   const double dx = fluid_->units().dx;
   const bloodlb::HaloField &ufield = fluid_->velocity_field();
   bloodlb::HaloField *ffield = two_way_ ? &fluid_->force_field() : nullptr;
+  // Each atom's stencil is found AHEAD atoms before it is used and its lines prefetched (a ring
+  // of stencils), so that the field's cache misses of several atoms overlap.
+  constexpr int AHEAD = 8;
+  bloodlb::coupling::AxisStencil ring[AHEAD];
+  bool ok[AHEAD];
+  int next = 0;    // the next atom to look ahead at
+  auto look_ahead = [&](int upto) {
+    for (; next < nlocal && next <= upto; ++next) {
+      if (!(mask[next] & groupbit)) continue;
+      double s[3];
+      fluid_->node_coords(x[next], s);
+      bloodlb::coupling::AxisStencil &st = ring[next % AHEAD];
+      ok[next % AHEAD] = ufield.stencil(kernel_, s, st);
+      if (ok[next % AHEAD]) {
+        ufield.prefetch(st, false);
+        if (ffield) ffield->prefetch(st, true);
+      }
+    }
+  };
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
+    look_ahead(i + AHEAD - 1);
     const double a = radius_ > 0.0 ? radius_ : atom->radius[i];
     const double zeta = 6.0 * M_PI * mu * a;
-    double u[3], g[3], s[3];
-    bloodlb::coupling::AxisStencil st;
-    fluid_->node_coords(x[i], s);
-    if (!ufield.stencil(kernel_, s, st))
+    double u[3], g[3];
+    const bloodlb::coupling::AxisStencil &st = ring[i % AHEAD];
+    if (!ok[i % AHEAD])
       error->one(FLERR, "Fix bloodlb/np: atom {} at ({}, {}, {}) is outside the fluid velocity field of "
                         "its rank; re-neighbour more often (neigh_modify every 1 check yes) or use a "
                         "smaller skin", tag[i], x[i][0], x[i][1], x[i][2]);

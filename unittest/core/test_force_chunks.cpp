@@ -2,7 +2,7 @@
 // gives bitwise the populations and velocity output of the sweep with the same force as a dense
 // per-node field, in every variant (storage precision, streaming stores, uniform force, the
 // contrast's per-node rate, a row tail, more than 64 chunks per row), and the builder keeps,
-// clears and reports what it was given.
+// clears and reports what it was given; and the velocity output in the halo field's layout.
 #include "force_chunks.h"
 #include "lattice.h"
 #include "lees_edwards.h"
@@ -174,4 +174,46 @@ TEST(ForceChunks, BuilderKeepsClearsAndRejects)
   cf.commit();
   EXPECT_EQ(cf.chunks(), 1u);
   EXPECT_EQ(cf.get(1, 3, 1, 2), 0.0);
+}
+
+TEST(ForceChunks, InterleavedVelocityOutputEqualsScalarStores)
+{
+  // The halo field's layout (a node's three components together) is written as whole vectors,
+  // streamed when its rows are on 64-byte lines; the values must be those of per-component
+  // scalar stores into the same positions (three arrays with stride 3, the generic path).
+  for (int nx : {13, 16, 40})
+    for (int nt = 0; nt < 2; ++nt) {
+      const int ny = 4, nz = 3;
+      Lattice A(nx, ny, nz), B(nx, ny, nz);
+      A.set_streaming_stores(nt);
+      B.set_streaming_stores(nt);
+      randomise(A, 5);
+      randomise(B, 5);
+      Forcing fc;
+      fc.omega = 1.0 / 0.7;
+      fc.g[1] = 2e-5;
+      const std::size_t sy = 3 * ((nx + 7) / 8 * 8 + 8), sz = sy * (ny + 1), nu = sz * (nz + 1);
+      AlignedVector ua(nu, std::nan("")), x(nu, std::nan("")), y(nu, std::nan("")), z(nu, std::nan(""));
+      VelocityOut va, vb;
+      for (int c = 0; c < 3; ++c) va.u[c] = ua.data() + 24 + c;    // rows on 64-byte lines
+      vb.u[0] = x.data() + 24;
+      vb.u[1] = y.data() + 25;
+      vb.u[2] = z.data() + 26;
+      va.sx = vb.sx = 3;
+      va.sy = vb.sy = sy;
+      va.sz = vb.sz = sz;
+      va.scale = vb.scale = 0.9;
+      std::vector<double> s1, s2;
+      exchange_periodic_le(A, 0.0, 0.0, s1);
+      exchange_periodic_le(B, 0.0, 0.0, s2);
+      A.stream_collide(fc, &va);
+      B.stream_collide(fc, &vb);
+      std::size_t written = 0;
+      for (std::size_t n = 0; n < nu; ++n) {
+        const double ref = n % 3 == 0 ? x[n] : n % 3 == 1 ? y[n] : z[n];
+        ASSERT_TRUE(ua[n] == ref || (std::isnan(ua[n]) && std::isnan(ref))) << "nx=" << nx << " nt=" << nt << " entry " << n;
+        written += !std::isnan(ua[n]);
+      }
+      EXPECT_EQ(written, (std::size_t) 3 * nx * ny * nz);
+    }
 }

@@ -278,6 +278,23 @@ inline vd load(const double *p)
 }
 inline void store(double *p, vd v) { std::memcpy(p, &v, sizeof(vd)); }
 inline void store(float *p, vf v) { std::memcpy(p, &v, sizeof(vf)); }
+// Block B (0, 1, 2) of the W nodes' (x, y, z) interleaved node by node: the velocity output
+// with a node's components together is written as three whole vectors, not 3W scalars.
+#if defined(__AVX__) || defined(__AVX512F__)
+typedef long long vi __attribute__((vector_size(sizeof(vd))));
+template <int B> inline vd interleave3(vd x, vd y, vd z)
+{
+  vi m1, m2;
+  for (int e = 0; e < W; ++e) {
+    const int p = B * W + e, n = p / 3, c = p % 3;
+    m1[e] = c == 0 ? n : c == 1 ? W + n : 0;
+    m2[e] = c == 2 ? W + n : e;
+  }
+  return __builtin_shuffle(__builtin_shuffle(x, y, m1), z, m2);
+}
+#else
+template <int B> inline vd interleave3(vd x, vd, vd) { return x; }
+#endif
 
 // the storage type's vector, and conversions that round exactly like Storage<S> per lane
 template <class S> using vstore = std::conditional_t<std::is_same_v<S, double>, vd, vf>;
@@ -395,10 +412,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   const bool xwrap = xwrap_;
   const bool xcap = xcapture_ && !xwrap;
   bool vnt = false;    // stream the velocity output as well
-  if constexpr (VOUT && NT && W > 1) {
+  bool v3 = false;     // its components of a node together (sx = 3): written as whole vectors
+  if constexpr (VOUT && W > 1) {
     auto line = [](const double *p) { return reinterpret_cast<std::uintptr_t>(p) % 64 == 0; };
-    vnt = vo->sx == 1 && line(vo->u[0]) && line(vo->u[1]) && line(vo->u[2]) && vo->sy % 8 == 0 &&
-          vo->sz % 8 == 0;
+    v3 = vo->sx == 3 && vo->u[1] == vo->u[0] + 1 && vo->u[2] == vo->u[0] + 2;
+    vnt = NT && (vo->sx == 1 || v3) && line(vo->u[0]) && (v3 || (line(vo->u[1]) && line(vo->u[2]))) &&
+          vo->sy % 8 == 0 && vo->sz % 8 == 0;
   }
   if (xcap) {
     xcap_[0].resize(face_size(0));
@@ -477,7 +496,20 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
             }
             const vd s = (vd{} + vscale) / r;
             const vd vx = (jx - 0.5 * gx) * s, vy = (jy - 0.5 * gy) * s, vz = (jz - 0.5 * gz) * s;
-            if (sx != 1) {
+            if (v3) {
+              const vd o0 = interleave3<0>(vx, vy, vz), o1 = interleave3<1>(vx, vy, vz),
+                       o2 = interleave3<2>(vx, vy, vz);
+              double *p = ux + 3 * i;
+              if (vnt) {
+                store_nt(p, o0);
+                store_nt(p + W, o1);
+                store_nt(p + 2 * W, o2);
+              } else {
+                store(p, o0);
+                store(p + W, o1);
+                store(p + 2 * W, o2);
+              }
+            } else if (sx != 1) {
               for (int l = 0; l < W; ++l) {
                 ux[(i + l) * sx] = vx[l];
                 uy[(i + l) * sx] = vy[l];
