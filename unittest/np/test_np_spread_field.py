@@ -1,0 +1,116 @@
+"""fix bloodlb/np two-way: the force the fluid receives, node by node, is the particles' forces
+spread with the stencil's weights, on 1 rank and on the processor grids 2x1x1 (an x split at a
+node that is not a multiple of 8), 1x2x1 and 1x1x2, with stencils reaching across the rank splits,
+the periodic x and z ends and the sheared y boundary (a tilted box: a stencil node beyond y is the
+image row shifted by the tilt, its force shared by the two owner nodes that image lies between).
+
+One step from a fluid at rest (density 1, lattice units dx = dt = 1): the collision adds each
+node's force F to its momentum, so the velocity written after the step is F/2 at every node. The
+reference is computed here from the particles' positions and forces and the geometry of the
+images alone, independently of the package's halo field, reduce and per-node force storage (held
+in chunks of the sweep's vector width: a misplaced, missing or doubled node force shows)."""
+import numpy as np
+
+from lbtest import Checks, parse_args, read_vti, run_lammps
+
+a = parse_args()
+ck = Checks()
+NX, NY, NZ, TILT = 20, 12, 10, 3.4    # tilt: 3 lattice spacings and 0.4 of one
+rng = np.random.default_rng(17)
+pos = rng.uniform(0, 1, size=(40, 3)) * [NX, NY, NZ]
+# stencils across every boundary: sheared y (both sides), periodic x and z, the rank splits at
+# x = 10, y = 6, z = 5, and a corner
+near = [(0, 0.2), (1, 0.1), (1, NY - 0.3), (0, NX - 0.2), (2, 0.3), (2, NZ - 0.1), (0, 10.1), (1, 5.9), (2, 5.2)]
+for n, (d, v) in enumerate(near):
+    pos[n, d] = v
+    pos[n + len(near), d] = v
+    pos[n + len(near), (d + 1) % 3] = [0.1, 0.2, 0.4][d]
+pos[-1] = [0.05, 0.1, 0.15]
+pos[:, 0] += TILT * pos[:, 1] / NY    # inside the tilted cell
+N = len(pos)
+force = rng.uniform(-1e-4, 1e-4, size=(N, 3))
+with open(f"{a.workdir}/atoms.data", "w") as f:
+    f.write(f"particles\n\n{N} atoms\n1 atom types\n\n0 {NX} xlo xhi\n0 {NY} ylo yhi\n0 {NZ} zlo zhi\n"
+            f"{TILT} 0 0 xy xz yz\n\nMasses\n\n1 1.0\n\nAtoms # atomic\n\n")
+    for i, r in enumerate(pos):
+        f.write(f"{i + 1} 1 {r[0]!r} {r[1]!r} {r[2]!r}\n")
+
+
+def weights(stencil, s):
+    """First node and weights along one axis at node coordinate s (nodes at integer s)."""
+    if stencil == "2":
+        i0 = int(np.floor(s))
+        t = s - i0
+        return i0, [1 - t, t]
+    # Peskin's 4-point kernel
+    i0 = int(np.floor(s)) - 1
+    out = []
+    for i in range(i0, i0 + 4):
+        r = abs(s - i)
+        out.append((3 - 2 * r + np.sqrt(1 + 4 * r - 4 * r * r)) / 8 if r <= 1 else
+                   (5 - 2 * r - np.sqrt(-7 + 12 * r - 4 * r * r)) / 8)
+    return i0, out
+
+
+def reference(stencil):
+    field = np.zeros((NZ, NY, NX, 3))
+    n_off, s_off = int(np.floor(TILT)), TILT - np.floor(TILT)
+    for p, F in zip(pos, force):
+        s = p - 0.5    # node i at (i + 1/2) dx
+        (ix, wx), (iy, wy), (iz, wz) = (weights(stencil, v) for v in s)
+        for a_, w1 in enumerate(wx):
+            for b_, w2 in enumerate(wy):
+                for c_, w3 in enumerate(wz):
+                    i, j, k, w = ix + a_, iy + b_, (iz + c_) % NZ, w1 * w2 * w3
+                    if 0 <= j < NY:
+                        field[k, j, i % NX] += w * F
+                        continue
+                    # beyond y: the image row, x + tilt below, x - tilt above, between two nodes
+                    if j < 0:
+                        j, at, wa = j + NY, i + n_off, 1 - s_off
+                    else:
+                        j, at, wa = j - NY, i - n_off - 1, s_off
+                    field[k, j, at % NX] += wa * w * F
+                    field[k, j, (at + 1) % NX] += (1 - wa) * w * F
+    return field
+
+
+def run(procs, stencil):
+    tag = f"{procs.replace(' ', '')}_{stencil}"
+    nranks = int(np.prod([int(v) for v in procs.split()]))
+    s = f"""units lj
+atom_style atomic
+boundary p p p
+processors {procs}
+comm_modify cutoff 1.0
+read_data atoms.data
+timestep 1.0
+neigh_modify every 1 delay 0 check yes
+"""
+    # one constant force per atom: set as its velocity, stored once, read back by addforce
+    s += "".join(f"set atom {i + 1} vx {F[0]!r} vy {F[1]!r} vz {F[2]!r}\n" for i, F in enumerate(force))
+    s += f"""fix keep all store/state 0 vx vy vz
+variable gx atom f_keep[1]
+variable gy atom f_keep[2]
+variable gz atom f_keep[3]
+fix fl all bloodlb/fluid dx 1.0 tau 1.0 density 1.0 vtk 1 field_{tag}
+fix np all bloodlb/np fluid fl temp 1e-300 seed 5 radius 0.1 coupling two-way friction_g 20 stencil {stencil}
+fix push all addforce v_gx v_gy v_gz
+run 1
+"""
+    run_lammps(a.lmp, a.workdir, s, f"spread_{tag}", np_=nranks, timeout=300)
+    return read_vti(f"{a.workdir}/field_{tag}.1.vti")["velocity"]
+
+
+for stencil in ("2", "4"):
+    ref = reference(stencil)
+    scale = np.abs(ref).max()
+    total = ref.reshape(-1, 3).sum(axis=0)
+    ck.check(np.allclose(total, force.sum(axis=0), rtol=0, atol=1e-15),
+             f"stencil {stencil}: the reference's weights sum to one (total {total} vs {force.sum(axis=0)})")
+    for procs in ("1 1 1", "2 1 1", "1 2 1", "1 1 2"):
+        got = 2.0 * run(procs, stencil)
+        err = np.abs(got - ref).max()
+        ck.check(err <= 1e-9 * scale, f"stencil {stencil}, processors {procs}: node forces vs the spread of the "
+                 f"particles' forces: max difference {err:.2e} (largest node force {scale:.2e})")
+ck.finish()
