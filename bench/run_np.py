@@ -53,6 +53,7 @@ MAX_STRAIN = 0.45    # below fix deform's box flip at 0.5
 # step: well resolved, and it migrates between ranks now and then as in real runs
 NP_RADIUS = 0.3
 NP_TEMP = 1e-3
+NP_FORCE = 1e-5    # drifts a particle 2e-5 dx per step, far less than its Brownian motion
 
 SECTION_RE = rf.section_res(("Modify", "Comm", "Neigh"))
 
@@ -76,6 +77,9 @@ def np_input(nx, ny, nz, steps, mode, n, grid=None):
               f"fix sh all deform 1 xy erate {SHEAR_ERATE} remap v"]
     if mode != "fluid":
         lines.append(f"fix np all bloodlb/np fluid fl temp {NP_TEMP} seed 7 radius {NP_RADIUS} coupling {mode}")
+        # a force on every particle, so that two-way spreads something (a zero force puts nothing
+        # into the fluid, and the fluid skips what it does not receive)
+        lines.append(f"fix push all addforce {NP_FORCE} 0 0")
     lines += ["thermo_style custom step atoms xy", "thermo 0", f"run {WARMUP}", f"run {steps}", ""]
     return "\n".join(lines)
 

@@ -411,6 +411,34 @@ void HaloField::x_wrap_reduce()
 {
   const int H = H_, Nx = n_[0];
   if (blo_[0] >= bhi_[0] || (blo_[0] >= 0 && bhi_[0] <= Nx)) return;
+  if (!use_bounding_box()) {
+    // box by box: the wrapped columns of the boxes that reach beyond an x end are moved (added,
+    // then zeroed, so that overlapping boxes add each value once) onto the other end
+    const std::size_t nb = boxes_.size() / 6;
+    for (std::size_t b = 0; b < nb; ++b) {
+      int lo[3], hi[3];
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = boxes_[6 * b + d];
+        hi[d] = boxes_[6 * b + 3 + d];
+      }
+      for (int side = 0; side < 2; ++side) {
+        const int x0 = side ? std::max(lo[0], Nx) : lo[0], x1 = side ? hi[0] : std::min(hi[0], 0);
+        if (x0 >= x1) continue;
+        const int shift = side ? -Nx : Nx;
+        for (int k = lo[2]; k < hi[2]; ++k)
+          for (int j = lo[1]; j < hi[1]; ++j) {
+            double *row = u_.data() + at(0, j, k);
+            for (int m = 3 * x0; m < 3 * x1; ++m) {
+              row[m + 3 * shift] += row[m];
+              row[m] = 0.0;
+            }
+          }
+        const int tlo[3] = {x0 + shift, lo[1], lo[2]}, thi[3] = {x1 + shift, hi[1], hi[2]};
+        touch(tlo, thi);
+      }
+    }
+    return;
+  }
   const bool below = blo_[0] < 0, above = bhi_[0] > Nx;
   for (int k = blo_[2]; k < bhi_[2]; ++k)
     for (int j = blo_[1]; j < bhi_[1]; ++j) {

@@ -577,24 +577,23 @@ void FixBloodlbFluid::apply_force_field()
   runs_.clear();
   ffield_->owned_runs(runs_);
   // the runs are where force may be (whole halo layers the reduce added to, say): only nodes
-  // that hold some get a chunk
+  // that hold some get a chunk. One pass over the field (its lines are not in cache after a
+  // sweep), the nodes found kept for the second.
   const double *src = ffield_->data();
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t r = 0; r < runs_.size(); r += 4) {
-      const int *run = &runs_[r];
-      const double *node = src + ffield_->at(run[0], run[2], run[3]);
-      for (int i = run[0]; i < run[1]; ++i, node += 3) {
-        if (node[0] == 0.0 && node[1] == 0.0 && node[2] == 0.0) continue;
-        if (pass == 0) {
-          nodeforce_.mark(i - x0, i - x0 + 1, run[2], run[3]);
-        } else {
-          const double f[3] = {node[0] * conv, node[1] * conv, node[2] * conv};
-          nodeforce_.set(i - x0, run[2], run[3], f);
-        }
-      }
+  found_.clear();
+  for (std::size_t r = 0; r < runs_.size(); r += 4) {
+    const int *run = &runs_[r];
+    const double *node = src + ffield_->at(run[0], run[2], run[3]);
+    for (int i = run[0]; i < run[1]; ++i, node += 3) {
+      if (node[0] == 0.0 && node[1] == 0.0 && node[2] == 0.0) continue;
+      nodeforce_.mark(i - x0, i - x0 + 1, run[2], run[3]);
+      found_.insert(found_.end(), {(double) (i - x0), (double) run[2], (double) run[3], node[0] * conv,
+                                   node[1] * conv, node[2] * conv});
     }
-    if (pass == 0) nodeforce_.commit();
   }
+  nodeforce_.commit();
+  for (std::size_t n = 0; n < found_.size(); n += 6)
+    nodeforce_.set((int) found_[n], (int) found_[n + 1], (int) found_[n + 2], &found_[n + 3]);
   // no spread force on this rank's nodes: the sweep has no per-node force at all
   forcing_.chunks = nodeforce_.view();
 }
