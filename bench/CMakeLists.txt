@@ -39,3 +39,10 @@ add_executable(kernel_bench kernel_bench.cpp)
 target_link_libraries(kernel_bench PRIVATE bloodlb_core)
 target_compile_options(kernel_bench PRIVATE -O3 ${BLOODLB_ARCH_FLAGS})
 set_target_properties(kernel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# What coupled particles cost the fluid sweep: velocity output and spread force, dense against
+# chunks, in thread CPU time (doc/benchmarks.rst); by hand (build/coupling_bench).
+add_executable(coupling_bench coupling_bench.cpp)
+target_link_libraries(coupling_bench PRIVATE bloodlb_core)
+target_compile_options(coupling_bench PRIVATE -O3 ${BLOODLB_ARCH_FLAGS})
+set_target_properties(coupling_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -21,7 +21,9 @@ with
   np_to_node_ratio              c / t_node: one NP costs as much as this many fluid nodes.
   np_share_5000                 (T_<mode>5000 - T_fluid) / T_fluid: the fraction of the fluid
                                 step that 5000 NPs add, all costs included (needs 5000 in --nps;
-                                the issue's goal for two-way: at most 0.05).
+                                the issue's goal for two-way: at most 0.05); _median from the
+                                median times, _cpu from the least CPU time of each variant (loop
+                                time x CPU use), which a busy machine disturbs less
 Times are wall clock of the whole job, so on 2 ranks both costs are per node (or NP) of the
 2-rank run. The NP cost includes all that LAMMPS does for an atom (integration, interpolation,
 spreading for two-way, neighbour checks and migration between ranks), not only the fix. The
@@ -165,6 +167,7 @@ def main():
         # round robin over the variants, so that a busy spell on this shared machine hits all of
         # them alike; per variant the fastest run counts
         best, worst, alltimes, bad = {}, {}, {}, set()
+        cpu_best = {}    # least CPU time (loop time x CPU use): robust to the job being descheduled
         for rep in range(args.repeat):
             for r in runs:
                 if r in bad:
@@ -181,6 +184,7 @@ def main():
                     bad.add(r)
                     continue
                 worst[r] = max(worst.get(r, 0.0), t)
+                cpu_best[r] = min(cpu_best.get(r, math.inf), t * cpu / 100.0)
                 alltimes.setdefault(r, []).append(t)
                 if r not in best or t < best[r][0]:
                     best[r] = (t, sec, cpu)
@@ -213,17 +217,21 @@ def main():
             label = mode.replace("-", "")
             share = (res[(mode, 5000)] - t_fluid) / t_fluid if 5000 in nps else math.nan
             share_med = (med[(mode, 5000)] - med[("fluid", 0)]) / med[("fluid", 0)] if 5000 in nps else math.nan
+            cf = cpu_best.get(("fluid", 0), math.nan)
+            share_cpu = (cpu_best.get((mode, 5000), math.nan) - cf) / cf if 5000 in nps else math.nan
             print(f"bench np-{name}-{label}: fixed_overhead={rf.fmt(over, 3)} "
                   f"fixed_overhead_median={rf.fmt(over_med, 3)} "
                   f"ns_per_np_step={rf.fmt(c * 1e9, 1)} np_to_node_ratio={rf.fmt(c / t_node, 2)} "
-                  f"np_share_5000={rf.fmt(share, 3)} np_share_5000_median={rf.fmt(share_med, 3)}",
+                  f"np_share_5000={rf.fmt(share, 3)} np_share_5000_median={rf.fmt(share_med, 3)} "
+                  f"np_share_5000_cpu={rf.fmt(share_cpu, 3)}",
                   flush=True)
             for r in rows:
                 if r["case"] == name and r["mode"] == mode:
                     r.update({"fixed_overhead": rf.fmt(over, 4), "fixed_overhead_median": rf.fmt(over_med, 4),
                               "ns_per_np_step": rf.fmt(c * 1e9, 2),
                               "np_to_node_ratio": rf.fmt(c / t_node, 3),
-                              "np_share_5000": rf.fmt(share, 4), "np_share_5000_median": rf.fmt(share_med, 4)})
+                              "np_share_5000": rf.fmt(share, 4), "np_share_5000_median": rf.fmt(share_med, 4),
+                              "np_share_5000_cpu": rf.fmt(share_cpu, 4)})
         for r in rows:
             if r["case"] == name:
                 r["ns_per_node_step"] = rf.fmt(t_node * 1e9, 4)
@@ -231,7 +239,7 @@ def main():
     fields = ["case", "nodes", "ranks", "mode", "nps", "steps", "repeats", "loop_time_s", "loop_time_worst_s",
               "loop_time_median_s", "ns_per_step", "modify_s", "comm_s", "neigh_s", "cpu_use_pct", "ns_per_node_step",
               "fixed_overhead", "fixed_overhead_median", "ns_per_np_step", "np_to_node_ratio", "np_share_5000",
-              "np_share_5000_median"]
+              "np_share_5000_median", "np_share_5000_cpu"]
     csv_path = bdir / "bench" / f"{args.out}.csv"
     rf.write_csv(csv_path, rows, fields)
     print(f"results: {csv_path} (inputs and logs in {rundir})")
