@@ -223,6 +223,28 @@ inline void store_nt(double *p, vd v) { *p = v; }
 inline void store_nt(float *p, vfh v) { *p = v; }
 #endif
 
+// Block B (0, 1, 2) of W nodes' (x, y, z) interleaved node by node: the velocity output with a
+// node's components together is written as three whole vectors, not 3W scalars.
+#if defined(__AVX__) || defined(__AVX512F__)
+typedef long long vi __attribute__((vector_size(sizeof(vd))));
+template <int B> inline vd interleave3(vd x, vd y, vd z)
+{
+  vi m1, m2;
+  for (int e = 0; e < W; ++e) {
+    const int p = B * W + e, n = p / 3, c = p % 3;
+    m1[e] = c == 0 ? n : c == 1 ? W + n : 0;
+    m2[e] = c == 2 ? W + n : e;
+  }
+  return __builtin_shuffle(__builtin_shuffle(x, y, m1), z, m2);
+}
+#else
+template <int B> inline vd interleave3(vd x, vd y, vd z) { return B == 0 ? x : B == 1 ? y : z; }
+#endif
+
+// Force chunks (ForceChunks) are W nodes wide, the double vector's width, in every precision: a
+// vector of L = 2W float lanes (FP32X) covers two chunks, each chosen and loaded on its own.
+inline bool chunk_set(const std::uint64_t *mask, int c) { return (mask[c >> 6] >> (c & 63)) & 1; }
+
 // values ahead of the loads that the sweep prefetches, per population stream
 constexpr int PREFETCH_AHEAD = 32;
 
@@ -456,6 +478,52 @@ template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE,
   (relax_one<QS, S, A, FMODE, NT, VOUT, TAIL, EDGE>(a[QS], m, omega, pref, gx, gy, gz, ro), ...);
 }
 
+// The node(s)' collision from the loaded populations: moments, then relax and store each
+// population. FM 0 is the force-free body, any other the Guo one.
+template <class S, class A, int FM, bool NT, bool VOUT, bool TAIL, bool SHIFT, class V, class O>
+[[gnu::always_inline]] inline Macro<V> collide(const V (&a)[Q], V gx, V gy, V gz, O omega, O pref,
+                                               RowOut<S, A> &ro)
+{
+  const auto seq = std::make_index_sequence<Q>{};
+  const Macro<V> m = macro<A, SHIFT, FM>(a, gx, gy, gz, seq);
+  if constexpr (TAIL)
+    relax_all<S, A, FM, NT, VOUT, true, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
+  else if (ro.lo || ro.hi)
+    relax_all<S, A, FM, NT, VOUT, false, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
+  else
+    relax_all<S, A, FM, NT, VOUT, false, false>(a, m, omega, pref, gx, gy, gz, ro, seq);
+  return m;
+}
+
+// Force mode FMODE: 0 none, 1 uniform, 2 per-node field; 3 chunks: the Guo body (FM 1) where
+// guo(i) (a chunk of these nodes holds force, or a uniform force is on), the force-free one (FM 0)
+// elsewhere. Where the force is zero both give the same bits (every Guo term is a product with a
+// zero component), so the chunks change the cost, not the result. The bodies run in runs of
+// steps, each a loop of its own like the other modes' one loop: in one loop with a branch per
+// step, the compiler shares products between the two bodies, and a product used in another
+// block is not contracted into an FMA, which changes the bits.
+template <int FMODE, class Guo, class Body>
+[[gnu::always_inline]] inline void runs(int &i, int end, int step, Guo guo, Body body)
+{
+  if constexpr (FMODE == 3) {
+    while (i + step <= end) {
+      if (guo(i)) {
+        do {
+          body(std::integral_constant<int, 1>{});
+          i += step;
+        } while (i + step <= end && guo(i));
+      } else {
+        do {
+          body(std::integral_constant<int, 0>{});
+          i += step;
+        } while (i + step <= end && !guo(i));
+      }
+    }
+  } else {
+    for (; i + step <= end; i += step) body(std::integral_constant<int, FMODE>{});
+  }
+}
+
 template <class S, class A, std::size_t... QS>
 [[gnu::always_inline]] inline void load_all(const S *const *src, std::size_t i, typename Arith<A>::V (&a)[Q],
                                             std::index_sequence<QS...>)
@@ -478,6 +546,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   const A omega = (A) fc.omega;
   const A pref = A(1) - A(0.5) * omega;
   const A omega_in = (A) fc.omega_in;
+  const bool uniform = fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0;    // (FMODE 3)
   const int nx = n_[0], ny = n_[1], nz = n_[2];
   double rmin = 1e300, u2max = 0.0;
   long nbad = 0;
@@ -487,10 +556,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   const bool xwrap = xwrap_;
   const bool xcap = xcapture_ && !xwrap;
   bool vnt = false;    // stream the velocity output as well
-  if constexpr (VOUT && NT && W > 1) {
+  bool v3 = false;     // its components of a node together (sx = 3): written as whole vectors
+  if constexpr (VOUT && W > 1) {
     auto line = [](const double *p) { return reinterpret_cast<std::uintptr_t>(p) % 64 == 0; };
-    vnt = vo->sx == 1 && line(vo->u[0]) && line(vo->u[1]) && line(vo->u[2]) && vo->sy % 8 == 0 &&
-          vo->sz % 8 == 0;
+    v3 = vo->sx == 3 && vo->u[1] == vo->u[0] + 1 && vo->u[2] == vo->u[0] + 2;
+    vnt = NT && (vo->sx == 1 || v3) && line(vo->u[0]) && (v3 || (line(vo->u[1]) && line(vo->u[2]))) &&
+          vo->sy % 8 == 0 && vo->sz % 8 == 0;
   }
   if (xcap) {
     xcap_[0].resize(face_size(0));
@@ -507,6 +578,9 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
       const double *fx = FMODE == 2 ? fc.field[0] + base : nullptr;
       const double *fy = FMODE == 2 ? fc.field[1] + base : nullptr;
       const double *fz = FMODE == 2 ? fc.field[2] + base : nullptr;
+      const std::size_t row = (std::size_t) k * ny + j;
+      const std::uint64_t *cmask = FMODE == 3 ? fc.chunks.mask + row * fc.chunks.words : nullptr;
+      const double *cval = FMODE == 3 ? fc.chunks.value + 3 * W * fc.chunks.start[row] : nullptr;
       const unsigned char *ph = PHASE ? fc.phase + base : nullptr;
       RowOut<S, A> ro;
       ro.dst = dst;
@@ -533,7 +607,9 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         // which save the read-for-ownership of the 19 output lines
         V vmin = V{} + big, vmax = V{}, vbad = V{};
         ro.last = L - 1;
-        for (; i + L <= nx; i += L) {
+        auto vector_at = [&](auto fm) __attribute__((always_inline)) {
+          constexpr int FM = decltype(fm)::value;
+          (void) fm;
           V a[Q];
           // 19 read streams are more than the hardware prefetchers follow at once: ask for each
           // stream's lines a few ahead (distance measured, doc/benchmarks.rst)
@@ -546,8 +622,20 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
             gyd += vload<DV>(fy + i);
             gzd += vload<DV>(fz + i);
           }
+          if constexpr (FMODE == 3) {
+            for (int h = 0; h < L / W; ++h)
+              if (chunk_set(cmask, i / W + h)) {
+                DV cx{}, cy{}, cz{};    // zero in the lanes of the other chunk
+                std::memcpy(reinterpret_cast<double *>(&cx) + h * W, cval, W * sizeof(double));
+                std::memcpy(reinterpret_cast<double *>(&cy) + h * W, cval + W, W * sizeof(double));
+                std::memcpy(reinterpret_cast<double *>(&cz) + h * W, cval + 2 * W, W * sizeof(double));
+                gxd += cx;
+                gyd += cy;
+                gzd += cz;
+                cval += 3 * W;
+              }
+          }
           const V gx = convert<V>(gxd), gy = convert<V>(gyd), gz = convert<V>(gzd);
-          const Macro<V> m = macro<A, SHIFT, FMODE>(a, gx, gy, gz, seq);
           ro.i = i;
           ro.lo = edges && i == 0;
           ro.hi = edges && i + L == nx;
@@ -556,14 +644,32 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
             om = phase_omega<A>(ph + i, omega, omega_in);
             pr = A(1) - A(0.5) * om;
           }
-          if (ro.lo || ro.hi)
-            relax_all<S, A, FMODE, NT, VOUT, false, true>(a, m, om, pr, gx, gy, gz, ro, seq);
-          else
-            relax_all<S, A, FMODE, NT, VOUT, false, false>(a, m, om, pr, gx, gy, gz, ro, seq);
+          const Macro<V> m = collide<S, A, FM, NT, VOUT, false, SHIFT>(a, gx, gy, gz, om, pr, ro);
           if constexpr (VOUT) {
             const DV s = (DV{} + vscale) / ro.r;
             const DV vx = (ro.jx - 0.5 * gxd) * s, vy = (ro.jy - 0.5 * gyd) * s, vz = (ro.jz - 0.5 * gzd) * s;
-            if (sx != 1) {
+            if (v3) {
+              // each W-lane part of the L lanes as three interleaved vectors
+              constexpr int parts = L / W;
+              vd px[parts], py[parts], pz[parts];
+              std::memcpy(px, &vx, sizeof vx);
+              std::memcpy(py, &vy, sizeof vy);
+              std::memcpy(pz, &vz, sizeof vz);
+              for (int h = 0; h < parts; ++h) {
+                const vd o0 = interleave3<0>(px[h], py[h], pz[h]), o1 = interleave3<1>(px[h], py[h], pz[h]),
+                         o2 = interleave3<2>(px[h], py[h], pz[h]);
+                double *p = ux + 3 * (i + h * W);
+                if (vnt) {
+                  store_nt(p, o0);
+                  store_nt(p + W, o1);
+                  store_nt(p + 2 * W, o2);
+                } else {
+                  vstore(p, o0);
+                  vstore(p + W, o1);
+                  vstore(p + 2 * W, o2);
+                }
+              }
+            } else if (sx != 1) {
               for (int l = 0; l < L; ++l) {
                 ux[(i + l) * sx] = vx[l];
                 uy[(i + l) * sx] = vy[l];
@@ -582,14 +688,22 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           vmin = m.rho < vmin ? m.rho : vmin;
           vmax = m.u2 > vmax ? m.u2 : vmax;
           vbad += ((m.rho > A(0)) & (m.u2 < big)) ? V{} : V{} + A(1);
-        }
+        };
+        auto vector_guo = [&](int i0) {
+          bool g = uniform;
+          for (int h = 0; h < L / W; ++h) g = g || chunk_set(cmask, i0 / W + h);
+          return g;
+        };
+        runs<FMODE>(i, nx, L, vector_guo, vector_at);
         for (int l = 0; l < L; ++l) {
           rmin = lane(vmin, l) < rmin ? lane(vmin, l) : rmin;
           u2max = lane(vmax, l) > u2max ? lane(vmax, l) : u2max;
           nbad += (long) lane(vbad, l);
         }
       }
-      for (; i < nx; ++i) {
+      auto tail_at = [&](auto fm) __attribute__((always_inline)) {
+        constexpr int FM = decltype(fm)::value;
+          (void) fm;
         // the row's last nx % L nodes go through the same body on broadcast lanes: the
         // compiler contracts a*b+c into FMAs differently in a scalar copy of the body, and a
         // node's bits would then depend on where it falls in its row (on the x split, and on
@@ -602,17 +716,26 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           sgy += fy[i];
           sgz += fz[i];
         }
+        if constexpr (FMODE == 3) {
+          const int lane = i % W;
+          if (chunk_set(cmask, i / W)) {
+            sgx += cval[lane];
+            sgy += cval[W + lane];
+            sgz += cval[2 * W + lane];
+            if (lane == W - 1 || i == nx - 1) cval += 3 * W;
+          }
+        }
         const V gx = V{} + (A) sgx, gy = V{} + (A) sgy, gz = V{} + (A) sgz;
-        const Macro<V> m = macro<A, SHIFT, FMODE>(a, gx, gy, gz, seq);
         ro.i = i;
         ro.lo = edges && i == 0;
         ro.hi = edges && i == nx - 1;
         ro.last = 0;
+        Macro<V> m;
         if constexpr (PHASE) {
           const V om = V{} + (ph[i] ? omega_in : omega);
-          relax_all<S, A, FMODE, NT, VOUT, true, true>(a, m, om, A(1) - A(0.5) * om, gx, gy, gz, ro, seq);
+          m = collide<S, A, FM, NT, VOUT, true, SHIFT>(a, gx, gy, gz, om, A(1) - A(0.5) * om, ro);
         } else {
-          relax_all<S, A, FMODE, NT, VOUT, true, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
+          m = collide<S, A, FM, NT, VOUT, true, SHIFT>(a, gx, gy, gz, omega, pref, ro);
         }
         if constexpr (VOUT) {
           // in vectors like the vector path, for the same contraction into FMAs
@@ -625,7 +748,8 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         rmin = rho < rmin ? rho : rmin;
         u2max = u2 > u2max ? u2 : u2max;
         nbad += (!(rho > 0.0) || !(u2 < big)) ? 1 : 0;
-      }
+      };
+      runs<FMODE>(i, nx, 1, [&](int i0) { return uniform || chunk_set(cmask, i0 / W); }, tail_at);
     }
   if constexpr (NT && W > 1) _mm_sfence();
   std::swap(f_, fnew_);
@@ -652,11 +776,33 @@ StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
 
 template <class S, class A> StepStats Lattice::sweep_precision(const Forcing &fc, const VelocityOut *vo)
 {
+  if (fc.chunks.mask) return nt_ ? sweep_phase<S, A, 3, true>(fc, vo) : sweep_phase<S, A, 3, false>(fc, vo);
   if (fc.field[0] || fc.field[1] || fc.field[2])
     return nt_ ? sweep_phase<S, A, 2, true>(fc, vo) : sweep_phase<S, A, 2, false>(fc, vo);
   if (fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0)
     return nt_ ? sweep_phase<S, A, 1, true>(fc, vo) : sweep_phase<S, A, 1, false>(fc, vo);
   return nt_ ? sweep_phase<S, A, 0, true>(fc, vo) : sweep_phase<S, A, 0, false>(fc, vo);
+}
+
+int Lattice::chunk_width() { return W; }
+
+double node_force(const Forcing &fc, const Lattice &lat, int d, int i, int j, int k)
+{
+  double f = fc.g[d];
+  if (fc.field[d]) f += fc.field[d][lat.idx(i, j, k)];
+  const ForceChunks &ch = fc.chunks;
+  if (ch.mask) {
+    const int Wc = Lattice::chunk_width(), c = i / Wc;
+    const std::size_t row = (std::size_t) k * lat.ny() + j;
+    const std::uint64_t *m = ch.mask + row * ch.words;
+    if (chunk_set(m, c)) {
+      std::size_t rank = 0;    // flagged chunks of the row before c
+      for (int w = 0; w < (c >> 6); ++w) rank += (std::size_t) __builtin_popcountll(m[w]);
+      rank += (std::size_t) __builtin_popcountll(m[c >> 6] & ((std::uint64_t{1} << (c & 63)) - 1));
+      f += ch.value[3 * Wc * (ch.start[row] + rank) + d * Wc + i % Wc];
+    }
+  }
+  return f;
 }
 
 StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
@@ -665,6 +811,8 @@ StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
     throw std::invalid_argument("velocity output needs all three components");
   if ((fc.field[0] || fc.field[1] || fc.field[2]) && !(fc.field[0] && fc.field[1] && fc.field[2]))
     throw std::invalid_argument("force field needs all three components");
+  if (fc.chunks.mask && (fc.field[0] || !fc.chunks.start || !fc.chunks.value || fc.chunks.words < (n_[0] + 64 * W - 1) / (64 * W)))
+    throw std::invalid_argument("force chunks: incomplete, or given together with a force field");
   switch (prec_) {
     case Precision::FP32: return sweep_precision<float, double>(fc, vo);
     case Precision::FP32X: return sweep_precision<float, float>(fc, vo);
