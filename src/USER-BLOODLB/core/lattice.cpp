@@ -478,23 +478,6 @@ template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE,
   (relax_one<QS, S, A, FMODE, NT, VOUT, TAIL, EDGE>(a[QS], m, omega, pref, gx, gy, gz, ro), ...);
 }
 
-// The node(s)' collision from the loaded populations: moments, then relax and store each
-// population. FM 0 is the force-free body, any other the Guo one.
-template <class S, class A, int FM, bool NT, bool VOUT, bool TAIL, bool SHIFT, class V, class O>
-[[gnu::always_inline]] inline Macro<V> collide(const V (&a)[Q], V gx, V gy, V gz, O omega, O pref,
-                                               RowOut<S, A> &ro)
-{
-  const auto seq = std::make_index_sequence<Q>{};
-  const Macro<V> m = macro<A, SHIFT, FM>(a, gx, gy, gz, seq);
-  if constexpr (TAIL)
-    relax_all<S, A, FM, NT, VOUT, true, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
-  else if (ro.lo || ro.hi)
-    relax_all<S, A, FM, NT, VOUT, false, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
-  else
-    relax_all<S, A, FM, NT, VOUT, false, false>(a, m, omega, pref, gx, gy, gz, ro, seq);
-  return m;
-}
-
 // Force mode FMODE: 0 none, 1 uniform, 2 per-node field; 3 chunks: the Guo body (FM 1) where
 // guo(i) (a chunk of these nodes holds force, or a uniform force is on), the force-free one (FM 0)
 // elsewhere. Where the force is zero both give the same bits (every Guo term is a product with a
@@ -636,6 +619,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
               }
           }
           const V gx = convert<V>(gxd), gy = convert<V>(gyd), gz = convert<V>(gzd);
+          const Macro<V> m = macro<A, SHIFT, FM>(a, gx, gy, gz, seq);
           ro.i = i;
           ro.lo = edges && i == 0;
           ro.hi = edges && i + L == nx;
@@ -644,7 +628,10 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
             om = phase_omega<A>(ph + i, omega, omega_in);
             pr = A(1) - A(0.5) * om;
           }
-          const Macro<V> m = collide<S, A, FM, NT, VOUT, false, SHIFT>(a, gx, gy, gz, om, pr, ro);
+          if (ro.lo || ro.hi)
+            relax_all<S, A, FM, NT, VOUT, false, true>(a, m, om, pr, gx, gy, gz, ro, seq);
+          else
+            relax_all<S, A, FM, NT, VOUT, false, false>(a, m, om, pr, gx, gy, gz, ro, seq);
           if constexpr (VOUT) {
             const DV s = (DV{} + vscale) / ro.r;
             const DV vx = (ro.jx - 0.5 * gxd) * s, vy = (ro.jy - 0.5 * gyd) * s, vz = (ro.jz - 0.5 * gzd) * s;
@@ -726,16 +713,16 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           }
         }
         const V gx = V{} + (A) sgx, gy = V{} + (A) sgy, gz = V{} + (A) sgz;
+        const Macro<V> m = macro<A, SHIFT, FM>(a, gx, gy, gz, seq);
         ro.i = i;
         ro.lo = edges && i == 0;
         ro.hi = edges && i == nx - 1;
         ro.last = 0;
-        Macro<V> m;
         if constexpr (PHASE) {
           const V om = V{} + (ph[i] ? omega_in : omega);
-          m = collide<S, A, FM, NT, VOUT, true, SHIFT>(a, gx, gy, gz, om, A(1) - A(0.5) * om, ro);
+          relax_all<S, A, FM, NT, VOUT, true, true>(a, m, om, A(1) - A(0.5) * om, gx, gy, gz, ro, seq);
         } else {
-          m = collide<S, A, FM, NT, VOUT, true, SHIFT>(a, gx, gy, gz, omega, pref, ro);
+          relax_all<S, A, FM, NT, VOUT, true, true>(a, m, omega, pref, gx, gy, gz, ro, seq);
         }
         if constexpr (VOUT) {
           // in vectors like the vector path, for the same contraction into FMAs
