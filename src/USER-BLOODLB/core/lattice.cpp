@@ -482,9 +482,9 @@ template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE,
 // guo(i) (a chunk of these nodes holds force, or a uniform force is on), the force-free one (FM 0)
 // elsewhere. Where the force is zero both give the same bits (every Guo term is a product with a
 // zero component), so the chunks change the cost, not the result. The bodies run in runs of
-// steps, each a loop of its own like the other modes' one loop: in one loop with a branch per
-// step, the compiler shares products between the two bodies, and a product used in another
-// block is not contracted into an FMA, which changes the bits.
+// steps, each a loop of its own like the other modes' one loop: with a branch per step in one
+// loop, the Guo body's bits differed from the dense field's under a per-node rate (the compiler
+// contracted into FMAs differently; ForceChunks.SweepEqualsDenseFieldBitwise).
 template <int FMODE, class Guo, class Body>
 [[gnu::always_inline]] inline void runs(int &i, int end, int step, Guo guo, Body body)
 {
