@@ -38,7 +38,8 @@ HaloField::HaloField(MPI_Comm comm, const Decomposition &dec, int H) : comm_(com
   if (!fits(dec, H)) throw std::invalid_argument("HaloField: a rank has fewer nodes than halo layers");
   n_[0] = dec.N[0];
   for (int d = 1; d < 3; ++d) n_[d] = dec.count(d);
-  NX_ = n_[0] + 2 * H;
+  XP_ = H + (8 - (dec.lo(0) + H) % 8) % 8;
+  NX_ = (XP_ + n_[0] + H + 7) / 8 * 8;
   NY_ = n_[1] + 2 * H;
   NZ_ = n_[2] + 2 * H;
   u_.assign(3 * NX_ * NY_ * NZ_, 0.0);
@@ -410,6 +411,34 @@ void HaloField::x_wrap_reduce()
 {
   const int H = H_, Nx = n_[0];
   if (blo_[0] >= bhi_[0] || (blo_[0] >= 0 && bhi_[0] <= Nx)) return;
+  if (!use_bounding_box()) {
+    // box by box: the wrapped columns of the boxes that reach beyond an x end are moved (added,
+    // then zeroed, so that overlapping boxes add each value once) onto the other end
+    const std::size_t nb = boxes_.size() / 6;
+    for (std::size_t b = 0; b < nb; ++b) {
+      int lo[3], hi[3];
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = boxes_[6 * b + d];
+        hi[d] = boxes_[6 * b + 3 + d];
+      }
+      for (int side = 0; side < 2; ++side) {
+        const int x0 = side ? std::max(lo[0], Nx) : lo[0], x1 = side ? hi[0] : std::min(hi[0], 0);
+        if (x0 >= x1) continue;
+        const int shift = side ? -Nx : Nx;
+        for (int k = lo[2]; k < hi[2]; ++k)
+          for (int j = lo[1]; j < hi[1]; ++j) {
+            double *row = u_.data() + at(0, j, k);
+            for (int m = 3 * x0; m < 3 * x1; ++m) {
+              row[m + 3 * shift] += row[m];
+              row[m] = 0.0;
+            }
+          }
+        const int tlo[3] = {x0 + shift, lo[1], lo[2]}, thi[3] = {x1 + shift, hi[1], hi[2]};
+        touch(tlo, thi);
+      }
+    }
+    return;
+  }
   const bool below = blo_[0] < 0, above = bhi_[0] > Nx;
   for (int k = blo_[2]; k < bhi_[2]; ++k)
     for (int j = blo_[1]; j < bhi_[1]; ++j) {
@@ -455,6 +484,22 @@ bool HaloField::stencil(coupling::Kernel k, const double s[3], coupling::AxisSte
 void HaloField::interpolate(const coupling::AxisStencil &st, double u[3]) const
 {
   coupling::interpolate(st, u_.data() + at(0, 0, 0), (std::ptrdiff_t) NX_, (std::ptrdiff_t) (NX_ * NY_), u);
+}
+
+void HaloField::prefetch(const coupling::AxisStencil &st, bool write) const
+{
+  const std::size_t len = 3 * (std::size_t) st.n - 1;
+  for (int c = 0; c < st.n; ++c)
+    for (int b = 0; b < st.n; ++b) {
+      const double *row = u_.data() + at(st.lo[0], st.lo[1] + b, st.lo[2] + c);
+      if (write) {
+        __builtin_prefetch(row, 1);
+        __builtin_prefetch(row + len, 1);
+      } else {
+        __builtin_prefetch(row, 0);
+        __builtin_prefetch(row + len, 0);
+      }
+    }
 }
 
 void HaloField::spread(const coupling::AxisStencil &st, const double f[3])

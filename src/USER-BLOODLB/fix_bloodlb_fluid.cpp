@@ -245,9 +245,8 @@ void FixBloodlbFluid::parse(int narg, char **arg)
       vtk_prefix_ = arg[iarg + 2];
       iarg += 3;
     } else if (strcmp(key, "precision") == 0) {
-      p.need(iarg, narg, arg, 1, "fp64|fp32");
-      precision_ = p.choice(key, arg[iarg + 1], {"fp64", "fp32"}) == 0 ? bloodlb::Precision::FP64
-                                                                      : bloodlb::Precision::FP32;
+      p.need(iarg, narg, arg, 1, "fp64|fp32|fp32x");
+      precision_ = (bloodlb::Precision) p.choice(key, arg[iarg + 1], {"fp64", "fp32", "fp32x"});
       iarg += 2;
     } else if (strcmp(key, "mach") == 0) {
       p.need(iarg, narg, arg, 1, "Ma");
@@ -470,7 +469,7 @@ void FixBloodlbFluid::lb_step()
   if (force_field_)
     apply_force_field();
   else
-    forcing_.field[0] = forcing_.field[1] = forcing_.field[2] = nullptr;    // e.g. a restart's
+    forcing_.chunks = bloodlb::ForceChunks();    // e.g. a restart's
   // the stress of this collision, read by compute bloodlb/stress at the end of this step: the
   // populations the sweep is about to pull, through the halos just filled
   for (Compute *c : stress_clients_)
@@ -581,7 +580,7 @@ void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
         for (int i = 0; i < lat.nx(); ++i) {
           const std::size_t id = lat.idx(i, j, k);
           double F[3];
-          for (int c = 0; c < 3; ++c) F[c] = node_force(c, id);
+          for (int c = 0; c < 3; ++c) F[c] = node_force(c, i, j, k);
           lat.velocity_from_moments(id, F, uscale, u + ufield_->at(dec.lo(0) + i, j, k));
         }
   }
@@ -589,11 +588,6 @@ void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
   field_tilt_ = tilt;
   if (force_field_ && (!ffield_ || ffield_->halo() != field_halo_))
     ffield_ = std::make_unique<bloodlb::HaloField>(world, dec, field_halo_);
-  if (force_field_ && !nodeforce_) {
-    const std::size_t n = grid_->lattice().nodes_with_halo();
-    nodeforce_ = bloodlb::aligned_alloc_doubles(3 * n);
-    std::fill(nodeforce_.get(), nodeforce_.get() + 3 * n, 0.0);
-  }
 }
 
 void FixBloodlbFluid::request_force_field(const char *who)
@@ -603,52 +597,45 @@ void FixBloodlbFluid::request_force_field(const char *who)
   force_field_ = true;
 }
 
-double FixBloodlbFluid::node_force(int d, std::size_t id) const
+double FixBloodlbFluid::node_force(int d, int i, int j, int k) const
 {
-  return forcing_.g[d] + (forcing_.field[d] ? forcing_.field[d][id] : 0.0);
+  return bloodlb::node_force(forcing_, grid_->lattice(), d, i, j, k);
 }
 
-// Sum the spread forces over ranks and images and hand them to the collision as a force density.
-// Only the nodes the particles' forces reached are converted, and the last step's cleared: the
-// cost is the particles', not the lattice's.
+// Sum the spread forces over ranks and images and hand them to the collision as a force density,
+// held in the x chunks of the nodes the particles' forces reached: clearing, converting and
+// applying it cost what the particles touched, not the lattice.
 void FixBloodlbFluid::apply_force_field()
 {
   ffield_->reduce(field_tilt_ / dx_);
-  auto &lat = grid_->lattice();
+  const auto &lat = grid_->lattice();
   const int x0 = grid_->decomposition().lo(0);
   const double conv = lu_.force_density_to_lattice(1.0 / (dx_ * dx_ * dx_));
+  if (nodeforce_.n(0) != lat.nx() || nodeforce_.n(1) != lat.ny() || nodeforce_.n(2) != lat.nz())
+    nodeforce_.reset(lat.nx(), lat.ny(), lat.nz());
+  nodeforce_.clear();
+  runs_.clear();
+  ffield_->owned_runs(runs_);
+  // the runs are where force may be (whole halo layers the reduce added to, say): only nodes
+  // that hold some get a chunk. One pass over the field (its lines are not in cache after a
+  // sweep), the nodes found kept for the second.
   const double *src = ffield_->data();
-  double *dst[3];
-  for (int c = 0; c < 3; ++c) {
-    dst[c] = nodeforce_.get() + c * lat.nodes_with_halo();
-    forcing_.field[c] = dst[c];
+  found_.clear();
+  for (std::size_t r = 0; r < runs_.size(); r += 4) {
+    const int *run = &runs_[r];
+    const double *node = src + ffield_->at(run[0], run[2], run[3]);
+    for (int i = run[0]; i < run[1]; ++i, node += 3) {
+      if (node[0] == 0.0 && node[1] == 0.0 && node[2] == 0.0) continue;
+      nodeforce_.mark(i - x0, i - x0 + 1, run[2], run[3]);
+      found_.insert(found_.end(), {(double) (i - x0), (double) run[2], (double) run[3], node[0] * conv,
+                                   node[1] * conv, node[2] * conv});
+    }
   }
-  if (nodeforce_all_) {    // a new array, or a restart's
-    nodeforce_runs_.clear();
-    for (int k = 0; k < lat.nz(); ++k)
-      for (int j = 0; j < lat.ny(); ++j) nodeforce_runs_.insert(nodeforce_runs_.end(), {0, lat.nx(), j, k});
-    nodeforce_all_ = false;
-  }
-  // the last step's runs (overlapping runs make these assignments idempotent)
-  for (std::size_t r = 0; r < nodeforce_runs_.size(); r += 4) {
-    const int *run = &nodeforce_runs_[r];
-    for (int c = 0; c < 3; ++c)
-      std::fill(dst[c] + lat.idx(run[0], run[2], run[3]), dst[c] + lat.idx(run[1], run[2], run[3]), 0.0);
-  }
-  nodeforce_runs_.clear();
-  ffield_->owned_runs(nodeforce_runs_);
-  for (std::size_t r = 0; r < nodeforce_runs_.size(); r += 4) {
-    int *run = &nodeforce_runs_[r];
-    const double *row = src + ffield_->at(run[0], run[2], run[3]);
-    run[0] -= x0;
-    run[1] -= x0;
-    const std::size_t out = lat.idx(run[0], run[2], run[3]);
-    for (int i = 0; i < run[1] - run[0]; ++i)
-      for (int c = 0; c < 3; ++c) dst[c][out + i] = row[3 * i + c] * conv;
-  }
-  // no spread force on this rank's nodes: its sweep needs no per-node force (the uniform-force
-  // sweep is cheaper than reading a field of zeros)
-  if (nodeforce_runs_.empty()) forcing_.field[0] = forcing_.field[1] = forcing_.field[2] = nullptr;
+  nodeforce_.commit();
+  for (std::size_t n = 0; n < found_.size(); n += 6)
+    nodeforce_.set((int) found_[n], (int) found_[n + 1], (int) found_[n + 2], &found_[n + 3]);
+  // no spread force on this rank's nodes: the sweep has no per-node force at all
+  forcing_.chunks = nodeforce_.view();
 }
 
 void FixBloodlbFluid::reset_dt()
@@ -774,7 +761,7 @@ void FixBloodlbFluid::warn_mach()
         lat.moments(lat.idx(i, j, k), rho, jj);
         double u2 = 0.0;
         for (int d = 0; d < 3; ++d) {
-          const double u = (jj[d] - 0.5 * node_force(d, lat.idx(i, j, k))) / rho;
+          const double u = (jj[d] - 0.5 * node_force(d, i, j, k)) / rho;
           u2 += u * u;
         }
         if (u2 > mine.v) {
@@ -812,7 +799,7 @@ void FixBloodlbFluid::field_moments(std::vector<double> &out) const
         lat.moments(lat.idx(i, j, k), rho, jj);
         // stored populations are post-collision: J* = rho u + F/2 (Guo)
         out[m] = rho * rho0_;
-        for (int d = 0; d < 3; ++d) out[(d + 1) * n + m] = (jj[d] - 0.5 * node_force(d, lat.idx(i, j, k))) / rho * uscale;
+        for (int d = 0; d < 3; ++d) out[(d + 1) * n + m] = (jj[d] - 0.5 * node_force(d, i, j, k)) / rho * uscale;
       }
 }
 
@@ -833,7 +820,7 @@ void FixBloodlbFluid::compute_stats()
         double u2 = 0.0;
         loc[0] += m;
         for (int d = 0; d < 3; ++d) {
-          const double u = (jj[d] - 0.5 * node_force(d, lat.idx(i, j, k))) / rho * uscale;
+          const double u = (jj[d] - 0.5 * node_force(d, i, j, k)) / rho * uscale;
           loc[1 + d] += m * u;
           u2 += u * u;
         }
@@ -926,10 +913,15 @@ void FixBloodlbFluid::write_vtk()
 ------------------------------------------------------------------------- */
 
 namespace {
-// meta of the section: N_x N_y N_z dx tau rho0 dt precision (0 fp64, 1 fp32). The populations
-// are the stored values (f, or f - w_q in fp32) as doubles: exact, so a run continues bit for bit.
+// meta of the section: N_x N_y N_z dx tau rho0 dt precision (0 fp64, 1 fp32, 2 fp32x). The
+// populations are the stored values (f, or f - w_q in fp32 and fp32x) as doubles: exact, so a run
+// continues bit for bit.
 constexpr int RESTART_META = 8;
-const char *PRECISION_NAME[2] = {"fp64", "fp32"};
+const char *PRECISION_NAME[3] = {"fp64", "fp32", "fp32x"};
+const char *precision_name(double code)
+{
+  return code == 1.0 ? PRECISION_NAME[1] : code == 2.0 ? PRECISION_NAME[2] : PRECISION_NAME[0];
+}
 }
 
 void FixBloodlbFluid::write_restart(FILE *fp)
@@ -949,7 +941,7 @@ void FixBloodlbFluid::write_restart(FILE *fp)
     for (int k = 0; k < lat.nz(); ++k)
       for (int j = 0; j < lat.ny(); ++j)
         for (int i = 0; i < lat.nx(); ++i)
-          local[m++] = forcing_.field[d] ? forcing_.field[d][lat.idx(i, j, k)] : 0.0;
+          local[m++] = forcing_.chunks.mask ? nodeforce_.get(d, i, j, k) : 0.0;
   const std::size_t n_payload = (std::size_t) (Q + 3) * N_[0] * N_[1] * N_[2];
   const double bytes = bloodlb_restart::section_bytes(RESTART_META, n_payload);
   if (bytes > (double) INT_MAX)
@@ -987,13 +979,13 @@ void FixBloodlbFluid::restart(char *buf)
                       "timestep {}; its lattice velocities would mean a flow {:.6g} times as fast: "
                       "define the fix with timestep {} and change it between runs", who, h[6],
                update->dt, h[6] / update->dt, h[6]);
-  // another precision's stored values are not this one's (fp32 stores f - w_q) and fp64 -> fp32
-  // cannot be exact: the state continues only in the precision it was written in
+  // another precision's stored values are not this one's (fp32 and fp32x store f - w_q, and
+  // compute differently) and fp64 -> fp32 cannot be exact: the state continues only in the
+  // precision it was written in
   if (h[7] != (double) precision_)
     error->all(FLERR, "{}: the restart state was written with 'precision {}', the fix is defined with "
                       "'precision {}'; define the fix with 'precision {}' to read it", who,
-               (h[7] == 1.0 ? PRECISION_NAME[1] : PRECISION_NAME[0]), PRECISION_NAME[(int) precision_],
-               (h[7] == 1.0 ? PRECISION_NAME[1] : PRECISION_NAME[0]));
+               precision_name(h[7]), PRECISION_NAME[(int) precision_], precision_name(h[7]));
   if ((std::fabs(h[4] - tau_) > 1e-12 * tau_ || h[5] != rho0_) && comm->me == 0)
     error->warning(FLERR, "Fix bloodlb/fluid: restart state was made with tau = {} and density {}; "
                           "continuing with tau = {} and density {}", h[4], h[5], tau_, rho0_);
@@ -1006,22 +998,24 @@ void FixBloodlbFluid::restart(char *buf)
     for (int k = 0; k < lat.nz(); ++k)
       for (int j = 0; j < lat.ny(); ++j)
         for (int i = 0; i < lat.nx(); ++i) lat.set_stored(q, lat.idx(i, j, k), local[m++]);
-  bool any = false;
-  for (std::size_t r = m; r < local.size(); ++r) any = any || local[r] != 0.0;
-  int anyg = 0, anyl = any ? 1 : 0;
-  MPI_Allreduce(&anyl, &anyg, 1, MPI_INT, MPI_MAX, world);
-  if (anyg) {
-    const std::size_t n = lat.nodes_with_halo();
-    nodeforce_ = bloodlb::aligned_alloc_doubles(3 * n);
-    std::fill(nodeforce_.get(), nodeforce_.get() + 3 * n, 0.0);
-    nodeforce_all_ = true;    // the next conversion clears all of it
-    for (int d = 0; d < 3; ++d) {
-      forcing_.field[d] = nodeforce_.get() + d * n;
-      for (int k = 0; k < lat.nz(); ++k)
-        for (int j = 0; j < lat.ny(); ++j)
-          for (int i = 0; i < lat.nx(); ++i) nodeforce_[d * n + lat.idx(i, j, k)] = local[m++];
-    }
+  // the per-node force of the step that made the populations: the nodes that hold any
+  nodeforce_.reset(lat.nx(), lat.ny(), lat.nz());
+  const std::size_t nf = (std::size_t) lat.nx() * lat.ny() * lat.nz();
+  for (int pass = 0; pass < 2; ++pass) {
+    std::size_t at = m;
+    for (int k = 0; k < lat.nz(); ++k)
+      for (int j = 0; j < lat.ny(); ++j)
+        for (int i = 0; i < lat.nx(); ++i, ++at) {
+          const double f[3] = {local[at], local[at + nf], local[at + 2 * nf]};
+          if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) continue;
+          if (pass == 0)
+            nodeforce_.mark(i, i + 1, j, k);
+          else
+            nodeforce_.set(i, j, k, f);
+        }
+    if (pass == 0) nodeforce_.commit();
   }
+  forcing_.chunks = nodeforce_.view();
   initialised_ = true;
   state_dt_ = update->dt;
 }

@@ -4,7 +4,8 @@
 // pull-stream-and-collide sweep over the interior (halo -> interior read, interior write to a
 // second buffer, swap), so each node reads 19 and writes 19 values once: 304 bytes per update in
 // FP64, 152 in FP32. FP32 stores f - w_q (the deviation from the rest weights), which keeps the
-// float's digits for the small deviations of low-Mach flow; the arithmetic is double either way.
+// float's digits for the small deviations of low-Mach flow; its arithmetic is double (FP32) or
+// float on those deviations (FP32X: twice the lanes per vector).
 // Halos are filled by the caller between steps (MPI neighbours, periodic self-copies or
 // Lees-Edwards images): this class knows nothing of MPI or LAMMPS.
 #pragma once
@@ -12,6 +13,7 @@
 #include "d3q19.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <memory>
@@ -42,8 +44,10 @@ template <class T> struct AlignedAllocator {
 };
 using AlignedVector = std::vector<double, AlignedAllocator<double>>;
 
-// How the populations are stored. FP64 stores f itself (the reference); FP32 stores f - w_q.
-enum class Precision { FP64 = 0, FP32 = 1 };
+// How the populations are stored and computed with. FP64 stores f itself (the reference); FP32
+// stores f - w_q as a float and computes in double from f = w_q + s; FP32X stores the same and
+// computes the collision in float on the deviations f - w_q.
+enum class Precision { FP64 = 0, FP32 = 1, FP32X = 2 };
 inline std::size_t bytes_per_value(Precision p) { return p == Precision::FP64 ? 8 : 4; }
 
 // Stored value <-> population, the one conversion every reader and writer of populations uses.
@@ -59,11 +63,26 @@ template <> struct Storage<float> {
   static float from_f(double f, double w) { return (float) (f - w); }
 };
 
+// A per-node force density held only where there is any (forces spread by coupled particles
+// reach a few nodes each): every interior x row (j,k) is cut into chunks of
+// Lattice::chunk_width() nodes (the sweep's vector width), and only the chunks that hold force
+// carry values, so the sweep reads and applies a per-node force there and nowhere else. Row
+// r = k*ny + j: bit c%64 of mask[r*words + c/64] is set when chunk c holds force; the row's
+// flagged chunks follow each other from value + 3*W*start[r] (W = chunk_width()), each as W x
+// components, then W y, then W z. Built by ChunkedForce (core/force_chunks.h).
+struct ForceChunks {
+  int words = 0;
+  const std::uint64_t *mask = nullptr;    // nullptr: no per-node force
+  const std::size_t *start = nullptr;
+  const double *value = nullptr;
+};
+
 // What the collision needs besides the populations.
 struct Forcing {
   double omega = 1.0;              // 1/tau
   double g[3] = {0.0, 0.0, 0.0};   // uniform force density (lattice units)
   const double *field[3] = {nullptr, nullptr, nullptr};    // optional per-node force density
+  ForceChunks chunks;    // or the same held by chunks (not both)
   // Viscosity contrast (optional): a phase byte per node in the populations' layout (idx()),
   // 0 relaxes with omega, 1 with omega_in, and the Guo prefactor 1 - omega/2 follows the node's
   // rate. Without it the sweep has no per-node rate at all.
@@ -77,8 +96,10 @@ struct Forcing {
 // (F the force of this sweep), summed in the order of moments(): bitwise what
 // velocity_from_moments() computes afterwards. Node (i,j,k) goes to u[c][i*sx + j*sy + k*sz]
 // (sx = 3 with u[c] = base + c: the components of a node stored together).
-// With streaming stores on, sx = 1 and every row on a 64-byte line (u[c] aligned, sy and sz
-// multiples of 8) the output is streamed too, which saves reading its lines first.
+// Stored so, the sweep writes a vector's nodes as three whole interleaved vectors. With
+// streaming stores on, sx = 1 or that sx = 3, and every row on a 64-byte line (u[c] aligned, or
+// u[0] for sx = 3, sy and sz multiples of 8) the output is streamed too, which saves reading its
+// lines first.
 struct VelocityOut {
   double *u[3] = {nullptr, nullptr, nullptr};
   std::size_t sx = 1, sy = 0, sz = 0;
@@ -95,9 +116,11 @@ struct StepStats {
 class Lattice {
  public:
   static constexpr int Q = d3q19::Q;
-  static constexpr int XPAD = 8;    // interior x starts at a multiple of 8 doubles
 
   Lattice(int nx, int ny, int nz, Precision precision = Precision::FP64);
+
+  // nodes per chunk of ForceChunks
+  static int chunk_width();
 
   Precision precision() const { return prec_; }
   std::size_t bytes_per_update() const { return 2 * Q * bytes_per_value(prec_); }
@@ -112,7 +135,7 @@ class Lattice {
   // storage index of interior node (i,j,k), 0-based interior coordinates; -1 and n are halos
   std::size_t idx(int i, int j, int k) const
   {
-    return (std::size_t) (i + XPAD) + sy_ * (std::size_t) (j + 1) + sz_ * (std::size_t) (k + 1);
+    return (std::size_t) (i + xpad_) + sy_ * (std::size_t) (j + 1) + sz_ * (std::size_t) (k + 1);
   }
 
   // Raw FP64 arrays (FP64 storage only; throws std::logic_error otherwise).
@@ -177,6 +200,7 @@ class Lattice {
  private:
   int n_[3];
   Precision prec_;
+  int xpad_;    // interior x starts at this index of a row: one 64-byte line of the storage type
   std::size_t sy_, sz_, total_, stride_;
   AlignedArray f_, fnew_;    // stride_ * Q values of the storage type each
   std::vector<double> scratch_;    // periodic self-copy buffers, kept to avoid per-step allocation
@@ -188,10 +212,13 @@ class Lattice {
   double *f64(int q) const;
   void set_halo_stored(int q, std::size_t id, double v);
   template <class S> S *fs(int q) const { return reinterpret_cast<S *>(f_.get()) + q * stride_; }
-  template <class S, int FMODE, bool NT, bool VOUT, bool PHASE> StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
-  template <class S, int FMODE, bool NT, bool PHASE> StepStats sweep_with(const Forcing &forcing, const VelocityOut *vout);
-  template <class S, int FMODE, bool NT> StepStats sweep_phase(const Forcing &forcing, const VelocityOut *vout);
-  template <class S> StepStats sweep_precision(const Forcing &forcing, const VelocityOut *vout);
+  // S: storage type, A: arithmetic type
+  template <class S, class A, int FMODE, bool NT, bool VOUT, bool PHASE>
+  StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
+  template <class S, class A, int FMODE, bool NT, bool PHASE>
+  StepStats sweep_with(const Forcing &forcing, const VelocityOut *vout);
+  template <class S, class A, int FMODE, bool NT> StepStats sweep_phase(const Forcing &forcing, const VelocityOut *vout);
+  template <class S, class A> StepStats sweep_precision(const Forcing &forcing, const VelocityOut *vout);
 
  public:
   // for benchmarks and tests: force or forbid streaming stores
@@ -199,5 +226,8 @@ class Lattice {
   bool streaming_stores() const { return nt_; }
   void face_ranges(int dim, int lo[3], int hi[3]) const;
 };
+
+// The force density of the sweep `fc` at interior node (i,j,k): uniform + per-node (field or chunks).
+double node_force(const Forcing &fc, const Lattice &lat, int d, int i, int j, int k);
 
 }    // namespace bloodlb

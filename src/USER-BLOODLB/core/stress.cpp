@@ -35,7 +35,7 @@ void sum_viscous_stress(const Lattice &L, const Forcing &fc, double sum[6])
         const std::size_t id = L.idx(i, j, k);
         for (int q = 0; q < Q; ++q) f[q] = L.population(q, L.idx(i - c[q][0], j - c[q][1], k - c[q][2]));
         double F[3];
-        for (int d = 0; d < 3; ++d) F[d] = fc.g[d] + (fc.field[d] ? fc.field[d][id] : 0.0);
+        for (int d = 0; d < 3; ++d) F[d] = node_force(fc, L, d, i, j, k);    // uniform, field or chunks
         const double omega = fc.phase && fc.phase[id] ? fc.omega_in : fc.omega;
         node_viscous_stress(f, omega, F, s);
         for (int m = 0; m < 6; ++m) sum[m] += s[m];
