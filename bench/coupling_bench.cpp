@@ -7,6 +7,7 @@
 // chunks built every step as fix bloodlb/fluid does. Usage: coupling_bench nx ny nz N steps
 // rounds; by hand (build/coupling_bench), numbers in doc/benchmarks.rst.
 #include "force_chunks.h"
+#include "cpu_time.h"
 #include "lattice.h"
 
 #include <algorithm>
@@ -18,15 +19,6 @@
 #include <vector>
 
 using namespace bloodlb;
-
-namespace {
-double cpu_seconds()
-{
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return (double) t.tv_sec + 1e-9 * (double) t.tv_nsec;
-}
-}    // namespace
 
 int main(int argc, char **argv)
 {

@@ -4,6 +4,7 @@
 // large one adds the memory traffic. The "sweep" line times stream_collide alone, without the
 // periodic halo fill (which dominates small blocks). Usage: kernel_bench nx ny nz steps rounds; by hand
 // (build/kernel_bench), numbers in doc/benchmarks.rst.
+#include "cpu_time.h"
 #include "lattice.h"
 
 #include <algorithm>
@@ -12,15 +13,6 @@
 #include <ctime>
 
 using namespace bloodlb;
-
-namespace {
-double cpu_seconds()
-{
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return (double) t.tv_sec + 1e-9 * (double) t.tv_nsec;
-}
-}    // namespace
 
 int main(int argc, char **argv)
 {

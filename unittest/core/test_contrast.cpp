@@ -19,20 +19,6 @@ using namespace bloodlb::d3q19;
 
 namespace {
 
-void randomise(Lattice &L, unsigned seed)
-{
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (int k = 0; k < L.nz(); ++k)
-    for (int j = 0; j < L.ny(); ++j)
-      for (int i = 0; i < L.nx(); ++i) {
-        const double u[3] = {0.05 * U(gen), 0.05 * U(gen), 0.05 * U(gen)};
-        L.set_equilibrium(i, j, k, 1.0 + 0.05 * U(gen), u);
-        // a non-equilibrium part, so that the rate matters
-        for (int q = 1; q < Q; ++q) L.f(q)[L.idx(i, j, k)] += 1e-3 * U(gen);
-      }
-}
-
 bool same_bits(const Lattice &A, const Lattice &B)
 {
   for (int q = 0; q < Q; ++q)
@@ -79,8 +65,8 @@ TEST(Contrast, AllInsideEqualsTauInBitwise)
         Lattice A(NX, NY, NZ), B(NX, NY, NZ);
         A.set_streaming_stores(nt);
         B.set_streaming_stores(nt);
-        randomise(A, 11);
-        randomise(B, 11);
+        randomise_nonequilibrium(A, 11);
+        randomise_nonequilibrium(B, 11);
         Forcing fa, fb;
         Forces ffa, ffb;
         ffa.setup(fa, mode, A.nodes_with_halo(), 5);
@@ -116,8 +102,8 @@ TEST(Contrast, AllOutsideEqualsOneRateBitwise)
 {
   for (int mode = 0; mode < 3; ++mode) {
     Lattice A(NX, NY, NZ), B(NX, NY, NZ);
-    randomise(A, 12);
-    randomise(B, 12);
+    randomise_nonequilibrium(A, 12);
+    randomise_nonequilibrium(B, 12);
     Forcing fa, fb;
     Forces ffa, ffb;
     ffa.setup(fa, mode, A.nodes_with_halo(), 6);
@@ -143,7 +129,7 @@ TEST(Contrast, RandomPhaseSelectsRateNodeByNode)
 {
   for (int mode = 0; mode < 3; ++mode) {
     Lattice A(NX, NY, NZ), B(NX, NY, NZ), C(NX, NY, NZ);
-    for (Lattice *L : {&A, &B, &C}) randomise(*L, 13);
+    for (Lattice *L : {&A, &B, &C}) randomise_nonequilibrium(*L, 13);
     Forcing fa, fb, fc;
     Forces ffa, ffb, ffc;
     ffa.setup(fa, mode, A.nodes_with_halo(), 7);
@@ -185,7 +171,7 @@ TEST(Contrast, RandomPhaseConservesMassAndMomentum)
 {
   for (int mode = 0; mode < 2; ++mode) {
     Lattice L(NX, NY, NZ);
-    randomise(L, 14);
+    randomise_nonequilibrium(L, 14);
     double m0, p0[3];
     totals(L, m0, p0);
     Forcing fc;

@@ -5,6 +5,7 @@
 // clears and reports what it was given; and the velocity output in the halo field's layout.
 #include "force_chunks.h"
 #include "lattice.h"
+#include "lattice_totals.h"
 #include "lees_edwards.h"
 
 #include <gtest/gtest.h>
@@ -16,20 +17,6 @@
 using namespace bloodlb;
 
 namespace {
-void randomise(Lattice &L, unsigned seed)
-{
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (int k = 0; k < L.nz(); ++k)
-    for (int j = 0; j < L.ny(); ++j)
-      for (int i = 0; i < L.nx(); ++i) {
-        const double u[3] = {0.05 * U(gen), 0.05 * U(gen), 0.05 * U(gen)};
-        L.set_equilibrium(i, j, k, 1.0 + 0.05 * U(gen), u);
-        for (int q = 1; q < Lattice::Q; ++q)    // a non-equilibrium part: collisions do real work
-          L.set_population(q, L.idx(i, j, k), L.population(q, L.idx(i, j, k)) * (1.0 + 1e-3 * U(gen)));
-      }
-}
-
 struct Point {
   int i, j, k;
   double f[3];
@@ -65,8 +52,8 @@ TEST(ForceChunks, SweepEqualsDenseFieldBitwise)
         Lattice A(nx, ny, nz, prec), B(nx, ny, nz, prec);
         A.set_streaming_stores(variant == 1);
         B.set_streaming_stores(variant == 1);
-        randomise(A, 7 + nx);
-        randomise(B, 7 + nx);
+        randomise_nonequilibrium(A, 7 + nx);
+        randomise_nonequilibrium(B, 7 + nx);
         Forcing fa, fb;
         fa.omega = fb.omega = 1.0 / 0.83;
         fa.omega_in = fb.omega_in = 1.0 / 2.3;
@@ -130,7 +117,7 @@ TEST(ForceChunks, SweepEqualsDenseFieldBitwise)
           ASSERT_TRUE(ua[n] == ub[n] || (std::isnan(ua[n]) && std::isnan(ub[n]))) << "velocity entry " << n;
         // and the force acted: without it the state differs
         Lattice C(nx, ny, nz, prec);
-        randomise(C, 7 + nx);
+        randomise_nonequilibrium(C, 7 + nx);
         Forcing fc = fb;
         fc.chunks = ForceChunks();
         std::vector<double> s3;
@@ -190,8 +177,8 @@ TEST(ForceChunks, InterleavedVelocityOutputEqualsScalarStores)
       Lattice A(nx, ny, nz, prec), B(nx, ny, nz, prec);
       A.set_streaming_stores(nt);
       B.set_streaming_stores(nt);
-      randomise(A, 5);
-      randomise(B, 5);
+      randomise_nonequilibrium(A, 5);
+      randomise_nonequilibrium(B, 5);
       Forcing fc;
       fc.omega = 1.0 / 0.7;
       fc.g[1] = 2e-5;
