@@ -164,7 +164,6 @@ void FixBloodlbContact::compute(int vflag)
 
   best_.clear();
   surf_->refresh(rc_, skin_, groupbit, true);
-  const double cut2 = rc_ * rc_ * (1.0 + 1e-12);
   for (int k = 0; k < surf_->list_points(); ++k) {
     const int i = surf_->list_point(k), nt = surf_->list_size(k);
     const int *ctri = surf_->list_vertices(k);
@@ -175,13 +174,8 @@ void FixBloodlbContact::compute(int vflag)
     best_.clear();
     for (int q = 0; q < nt; ++q) {
       const int *v = ctri + 3 * q;
-      // most of the list is beyond the cutoff: no square root for those (the margin covers
-      // the rounding of the squares; d itself decides, as for point_triangle)
       ms::Closest c;
-      const double d2 = ms::point_triangle_sq(x[i], x[v[0]], x[v[1]], x[v[2]], c);
-      if (d2 >= cut2) continue;
-      ms::point_triangle_finish(x[i], x[v[0]], x[v[1]], x[v[2]], d2, c);
-      if (c.d >= rc_) continue;
+      if (!ms::point_triangle_within(x[i], x[v[0]], x[v[1]], x[v[2]], rc_, c)) continue;
       const tagint cell = molecule[v[0]];
       auto it = std::find_if(best_.begin(), best_.end(), [cell](const Contact &b) { return b.cell == cell; });
       if (it == best_.end()) best_.push_back({cell, c, {v[0], v[1], v[2]}});

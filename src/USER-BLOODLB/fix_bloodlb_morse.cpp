@@ -369,7 +369,6 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   energy_reduced_ = stats_reduced_ = false;
 
   surf_->refresh(morse_.r0, skin_, groupbit, false);
-  const double cut2 = morse_.r0 * morse_.r0 * (1.0 + 1e-12);
   for (int k = 0; k < surf_->list_points(); ++k) {
     const int i = surf_->list_point(k), nt = surf_->list_size(k);
     const int *ctri = surf_->list_vertices(k);
@@ -378,13 +377,8 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
     best_.clear();
     for (int q = 0; q < nt; ++q) {
       const int *v = ctri + 3 * q;
-      // most of the list is beyond the cutoff: no square root for those (the margin covers
-      // the rounding of the squares; d itself decides, as for point_triangle)
       ms::Closest c;
-      const double d2 = ms::point_triangle_sq(x[i], x[v[0]], x[v[1]], x[v[2]], c);
-      if (d2 >= cut2) continue;
-      ms::point_triangle_finish(x[i], x[v[0]], x[v[1]], x[v[2]], d2, c);
-      if (c.d >= morse_.r0) continue;
+      if (!ms::point_triangle_within(x[i], x[v[0]], x[v[1]], x[v[2]], morse_.r0, c)) continue;
       const tagint cell = molecule[v[0]];
       auto it = std::find_if(best_.begin(), best_.end(), [cell](const Contact &b) { return b.cell == cell; });
       if (it == best_.end()) best_.push_back({cell, c, {v[0], v[1], v[2]}});

@@ -46,6 +46,17 @@ double point_triangle_sq(const double p[3], const double x0[3], const double x1[
 // ... and then d = sqrt(d2) and n: r is then bit for bit point_triangle's
 void point_triangle_finish(const double p[3], const double x0[3], const double x1[3],
                            const double x2[3], double d2, Closest &r);
+// Both parts for a search with cutoff rc: true, with r bit for bit point_triangle's, when the
+// distance is below rc; triangles well beyond it skip the square root (the margin on the
+// squares covers their rounding; d itself decides)
+inline bool point_triangle_within(const double p[3], const double x0[3], const double x1[3],
+                                  const double x2[3], double rc, Closest &r)
+{
+  const double d2 = point_triangle_sq(p, x0, x1, x2, r);
+  if (d2 >= rc * rc * (1.0 + 1e-12)) return false;
+  point_triangle_finish(p, x0, x1, x2, d2, r);
+  return r.d < rc;
+}
 
 // d and its gradients: gp = dd/dp, g[k] = dd/dx_k (gp + g0 + g1 + g2 = 0)
 double point_triangle_gradient(const double p[3], const double x0[3], const double x1[3],
