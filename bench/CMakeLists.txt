@@ -46,3 +46,12 @@ add_executable(coupling_bench coupling_bench.cpp)
 target_link_libraries(coupling_bench PRIVATE bloodlb_core)
 target_compile_options(coupling_bench PRIVATE -O3 ${BLOODLB_ARCH_FLAGS})
 set_target_properties(coupling_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The fluid step on MPI processor grids without LAMMPS (DistributedLattice: halo and
+# Lees-Edwards exchange, sweep), grids alternating in one run, the step split into its parts
+# (doc/benchmarks.rst); by hand (mpirun -np 2 build/grid_bench ...).
+add_executable(grid_bench grid_bench.cpp ${CMAKE_SOURCE_DIR}/src/USER-BLOODLB/bloodlb_grid.cpp)
+target_include_directories(grid_bench PRIVATE ${CMAKE_SOURCE_DIR}/src/USER-BLOODLB)
+target_link_libraries(grid_bench PRIVATE bloodlb_core MPI::MPI_CXX)
+target_compile_options(grid_bench PRIVATE -O3 ${BLOODLB_ARCH_FLAGS})
+set_target_properties(grid_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

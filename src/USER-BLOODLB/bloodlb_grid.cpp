@@ -62,47 +62,76 @@ void DistributedLattice::exchange(double offset, double U, const Forcing *force)
   // order: x (only if the sweep did not already fill it), y including x halos, z including both;
   // with several ranks along x: y on interior x, then x including y halos, then z
   const bool xwrap = lat_.x_wrap();
-  if (xwrap && !lat_.x_halo_current()) lat_.periodic_self(0);
+  ++times_.calls;
+  if (xwrap && !lat_.x_halo_current()) {
+    const double t0 = MPI_Wtime();
+    lat_.periodic_self(0);
+    times_.self += MPI_Wtime() - t0;
+  }
   const LeShift sh = le_shift(offset, dec_.N[0]);
-  if (sh.n == 0 && sh.s == 0.0 && U == 0.0)
+  const bool le = !(sh.n == 0 && sh.s == 0.0 && U == 0.0);
+  // With x split over ranks and y not, both y halos are Lees-Edwards images, which fill their own
+  // x halo columns from the rows they receive (one node more on each side): the x faces then
+  // need no y halo, and both go in one round of messages instead of one after the other (each
+  // round waits for the slowest rank). Same bits: a halo node's image depends on its global x only.
+  const bool merged = le && !xwrap && dec_.P[1] == 1;
+  if (!le)
     exchange_dim(1);
   else
-    exchange_y_lees_edwards(offset, U, force);
-  if (!xwrap) exchange_dim(0);
+    exchange_y_lees_edwards(offset, U, force, merged);
+  if (!xwrap && !merged) exchange_dim(0);
   exchange_dim(2);
 }
 
-void DistributedLattice::exchange_dim(int d)
+void DistributedLattice::post_faces(int d, NeighbourExchange &ex)
 {
-  if (dec_.P[d] == 1) {
-    lat_.periodic_self(d);
-    return;
-  }
   int c[3] = {dec_.loc[0], dec_.loc[1], dec_.loc[2]};
   c[d] = (dec_.loc[d] + dec_.P[d] - 1) % dec_.P[d];
   const int lower = dec_.rank_of(c[0], c[1], c[2]);
   c[d] = (dec_.loc[d] + 1) % dec_.P[d];
   const int upper = dec_.rank_of(c[0], c[1], c[2]);
-
   const std::size_t n = lat_.face_size(d);
-  sendlo_.resize(n);
-  sendhi_.resize(n);
-  recvlo_.resize(n);
-  recvhi_.resize(n);
+  std::vector<double> *send = face_send_[d], *recv = face_recv_[d];
+  for (int s = 0; s < 2; ++s) {
+    send[s].resize(n);
+    recv[s].resize(n);
+  }
   // up: my high layer to the upper rank's low halo; down: the reverse
-  NeighbourExchange ex(comm_);
-  ex.recv(lower, face_tag(TAG_FACE_UP, d), recvlo_.data(), n);
-  ex.recv(upper, face_tag(TAG_FACE_DOWN, d), recvhi_.data(), n);
-  lat_.pack_face(d, 0, sendlo_.data());
-  lat_.pack_face(d, 1, sendhi_.data());
-  ex.send(upper, face_tag(TAG_FACE_UP, d), sendhi_.data(), n);
-  ex.send(lower, face_tag(TAG_FACE_DOWN, d), sendlo_.data(), n);
-  ex.wait();
-  lat_.unpack_face(d, 0, recvlo_.data());
-  lat_.unpack_face(d, 1, recvhi_.data());
+  ex.recv(lower, face_tag(TAG_FACE_UP, d), recv[0].data(), n);
+  ex.recv(upper, face_tag(TAG_FACE_DOWN, d), recv[1].data(), n);
+  lat_.pack_face(d, 0, send[0].data());
+  lat_.pack_face(d, 1, send[1].data());
+  ex.send(upper, face_tag(TAG_FACE_UP, d), send[1].data(), n);
+  ex.send(lower, face_tag(TAG_FACE_DOWN, d), send[0].data(), n);
 }
 
-void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const Forcing *force)
+void DistributedLattice::unpack_faces(int d)
+{
+  lat_.unpack_face(d, 0, face_recv_[d][0].data());
+  lat_.unpack_face(d, 1, face_recv_[d][1].data());
+}
+
+void DistributedLattice::exchange_dim(int d)
+{
+  if (dec_.P[d] == 1) {
+    const double t0 = MPI_Wtime();
+    lat_.periodic_self(d);
+    times_.self += MPI_Wtime() - t0;
+    return;
+  }
+  NeighbourExchange ex(comm_);
+  const double t0 = MPI_Wtime();
+  post_faces(d, ex);
+  const double t1 = MPI_Wtime();
+  ex.wait();
+  const double t2 = MPI_Wtime();
+  unpack_faces(d);
+  times_.pack += t1 - t0;
+  times_.wait += t2 - t1;
+  times_.unpack += MPI_Wtime() - t2;
+}
+
+void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const Forcing *force, bool with_x)
 {
   const int Nx = dec_.N[0], P0 = dec_.P[0], P1 = dec_.P[1];
   const int nz = lat_.nz();
@@ -111,26 +140,36 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
   const LeShift sh = le_shift(offset, Nx);
   const int mylo = dec_.lo(0), myhi = mylo + dec_.count(0);
 
+  const double t0 = MPI_Wtime();
   NeighbourExchange ex(comm_);
   const std::size_t nface = lat_.face_size(1);
-  sendlo_.resize(nface);
-  sendhi_.resize(nface);
-  recvlo_.resize(nface);
-  recvhi_.resize(nface);
+  std::vector<double> *send = face_send_[1], *recv = face_recv_[1];
+  for (int s = 0; s < 2; ++s) {
+    send[s].resize(nface);
+    recv[s].resize(nface);
+  }
 
   // ordinary faces between ranks inside the domain
   if (!bottom) {
     const int lower = dec_.rank_of(dec_.loc[0], iy - 1, iz);
-    ex.recv(lower, face_tag(TAG_FACE_UP, 1), recvlo_.data(), nface);
-    lat_.pack_face(1, 0, sendlo_.data());
-    ex.send(lower, face_tag(TAG_FACE_DOWN, 1), sendlo_.data(), nface);
+    ex.recv(lower, face_tag(TAG_FACE_UP, 1), recv[0].data(), nface);
+    lat_.pack_face(1, 0, send[0].data());
+    ex.send(lower, face_tag(TAG_FACE_DOWN, 1), send[0].data(), nface);
   }
   if (!top) {
     const int upper = dec_.rank_of(dec_.loc[0], iy + 1, iz);
-    ex.recv(upper, face_tag(TAG_FACE_DOWN, 1), recvhi_.data(), nface);
-    lat_.pack_face(1, 1, sendhi_.data());
-    ex.send(upper, face_tag(TAG_FACE_UP, 1), sendhi_.data(), nface);
+    ex.recv(upper, face_tag(TAG_FACE_DOWN, 1), recv[1].data(), nface);
+    lat_.pack_face(1, 1, send[1].data());
+    ex.send(upper, face_tag(TAG_FACE_UP, 1), send[1].data(), nface);
   }
+  // the x faces in the same round (see exchange()): their y halo rows are overwritten below
+  if (with_x) post_faces(0, ex);
+  // global x nodes the images need: one more on each side for the x halo columns
+  const int ext = with_x ? 1 : 0;
+  auto need_start = [&](int side, int gx0) {
+    int s0 = le_source_start(side, gx0, sh, Nx) - ext;
+    return s0 < 0 ? s0 + Nx : s0;
+  };
 
   // Lees-Edwards images across the global y boundary. Every rank knows every x range and the
   // shift, so sender and receiver compute the same runs without any negotiation.
@@ -142,18 +181,18 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
   auto xlo = [&](int ix) { return dec_.cut[0][ix]; };
   auto xhi = [&](int ix) { return dec_.cut[0][ix + 1]; };
   if (bottom) {
-    const int start = le_source_start(0, mylo, sh, Nx);
+    const int start = need_start(0, mylo);
     for (int t = 0; t < P0; ++t) {
-      auto runs = le_runs(start, dec_.count(0) + 1, Nx, xlo(t), xhi(t));
+      auto runs = le_runs(start, dec_.count(0) + 1 + 2 * ext, Nx, xlo(t), xhi(t));
       const std::size_t n = runs_size(runs, nz);
       lerecv_bottom_[t].resize(n);
       ex.recv(dec_.rank_of(t, P1 - 1, iz), TAG_LE_TO_BOTTOM, lerecv_bottom_[t].data(), n);
     }
   }
   if (top) {
-    const int start = le_source_start(1, mylo, sh, Nx);
+    const int start = need_start(1, mylo);
     for (int b = 0; b < P0; ++b) {
-      auto runs = le_runs(start, dec_.count(0) + 1, Nx, xlo(b), xhi(b));
+      auto runs = le_runs(start, dec_.count(0) + 1 + 2 * ext, Nx, xlo(b), xhi(b));
       const std::size_t n = runs_size(runs, nz);
       lerecv_top_[b].resize(n);
       ex.recv(dec_.rank_of(b, 0, iz), TAG_LE_TO_TOP, lerecv_top_[b].data(), n);
@@ -162,7 +201,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
   if (top) {    // my top layer, seen from below, moves with -U
     for (int b = 0; b < P0; ++b) {
       const int nb = xhi(b) - xlo(b);
-      auto runs = le_runs(le_source_start(0, xlo(b), sh, Nx), nb + 1, Nx, mylo, myhi);
+      auto runs = le_runs(need_start(0, xlo(b)), nb + 1 + 2 * ext, Nx, mylo, myhi);
       std::vector<double> &buf = lesend_bottom_[b];
       buf.resize(runs_size(runs, nz));
       std::size_t m = 0;
@@ -176,7 +215,7 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
   if (bottom) {    // my bottom layer, seen from above, moves with +U
     for (int t = 0; t < P0; ++t) {
       const int nt = xhi(t) - xlo(t);
-      auto runs = le_runs(le_source_start(1, xlo(t), sh, Nx), nt + 1, Nx, mylo, myhi);
+      auto runs = le_runs(need_start(1, xlo(t)), nt + 1 + 2 * ext, Nx, mylo, myhi);
       std::vector<double> &buf = lesend_top_[t];
       buf.resize(runs_size(runs, nz));
       std::size_t m = 0;
@@ -187,27 +226,33 @@ void DistributedLattice::exchange_y_lees_edwards(double offset, double U, const 
       ex.send(dec_.rank_of(t, P1 - 1, iz), TAG_LE_TO_TOP, buf.data(), m);
     }
   }
+  const double t1 = MPI_Wtime();
   ex.wait();
+  const double t2 = MPI_Wtime();
 
-  if (!bottom) lat_.unpack_face(1, 0, recvlo_.data());
-  if (!top) lat_.unpack_face(1, 1, recvhi_.data());
+  if (!bottom) lat_.unpack_face(1, 0, recv[0].data());
+  if (!top) lat_.unpack_face(1, 1, recv[1].data());
+  if (with_x) unpack_faces(0);
 
   // scatter received runs into a global row [k][gx][5], then interpolate into the halo
   row_.resize((std::size_t) Nx * nz * 5);
   auto assemble = [&](int side, std::vector<std::vector<double>> &recv) {
-    const int start = le_source_start(side, mylo, sh, Nx);
+    const int start = need_start(side, mylo);
     for (int p = 0; p < P0; ++p) {
-      auto runs = le_runs(start, dec_.count(0) + 1, Nx, xlo(p), xhi(p));
+      auto runs = le_runs(start, dec_.count(0) + 1 + 2 * ext, Nx, xlo(p), xhi(p));
       const double *src = recv[p].data();
       for (auto &r : runs)
         for (int k = 0; k < nz; ++k)
           for (int g = r.first; g < r.second; ++g)
             for (int a = 0; a < 5; ++a) row_[((std::size_t) k * Nx + g) * 5 + a] = *src++;
     }
-    le_unpack(lat_, side, row_.data(), Nx, mylo, sh);
+    le_unpack(lat_, side, row_.data(), Nx, mylo, sh, with_x || lat_.x_wrap());
   };
   if (bottom) assemble(0, lerecv_bottom_);
   if (top) assemble(1, lerecv_top_);
+  times_.pack += t1 - t0;
+  times_.wait += t2 - t1;
+  times_.unpack += MPI_Wtime() - t2;
 }
 
 void DistributedLattice::gather(const double *local, int ncomp, std::vector<double> &global) const

@@ -3,6 +3,7 @@
 // the fix fills in the decomposition from LAMMPS's processor grid.
 #pragma once
 
+#include "bloodlb_comm.h"
 #include "lattice.h"
 #include "lees_edwards.h"
 
@@ -26,6 +27,16 @@ struct Decomposition {
   static std::vector<int> cuts_from_splits(const double *split, int P, int N);
 };
 
+// Wall seconds spent in the parts of DistributedLattice::exchange(), summed over calls (for the
+// benchmarks; a few MPI_Wtime calls per step).
+struct ExchangeTimes {
+  double self = 0.0;      // periodic self-copies (a dimension with one rank)
+  double pack = 0.0;      // face and Lees-Edwards messages packed (the boost included)
+  double wait = 0.0;      // MPI_Waitall
+  double unpack = 0.0;    // received faces and Lees-Edwards rows into the halos
+  long calls = 0;
+};
+
 class DistributedLattice {
  public:
   DistributedLattice(MPI_Comm comm, const Decomposition &dec, Precision precision = Precision::FP64);
@@ -45,16 +56,24 @@ class DistributedLattice {
   // The reverse: every rank holds the global array (e.g. a restart buffer) and takes its block.
   void scatter_from_global(const double *global, int ncomp, double *local) const;
 
+  const ExchangeTimes &times() const { return times_; }
+  void reset_times() { times_ = ExchangeTimes(); }
+
  private:
   MPI_Comm comm_;
   Decomposition dec_;
   Lattice lat_;
   int me_;
-  std::vector<double> sendlo_, sendhi_, recvlo_, recvhi_, row_;
+  ExchangeTimes times_;
+  std::vector<double> face_send_[3][2], face_recv_[3][2], row_;    // [dim][low/high side]
   std::vector<std::vector<double>> lerecv_bottom_, lerecv_top_, lesend_bottom_, lesend_top_;
 
   void exchange_dim(int d);
-  void exchange_y_lees_edwards(double offset, double U, const Forcing *force);
+  // the face messages of dim d posted in ex, and, after ex.wait(), into the halos
+  void post_faces(int d, NeighbourExchange &ex);
+  void unpack_faces(int d);
+  // with_x: the x faces go in the same round and the images fill their x halo columns
+  void exchange_y_lees_edwards(double offset, double U, const Forcing *force, bool with_x);
 };
 
 }    // namespace bloodlb

@@ -565,6 +565,11 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
       const std::uint64_t *cmask = FMODE == 3 ? fc.chunks.mask + row * fc.chunks.words : nullptr;
       const double *cval = FMODE == 3 ? fc.chunks.value + 3 * W * fc.chunks.start[row] : nullptr;
       const unsigned char *ph = PHASE ? fc.phase + base : nullptr;
+      // the prefetch runs on into the next row (the next y, or the next plane's first row) rather
+      // than into this row's padding and halo: on short rows (x split over ranks) the latter
+      // left the first lines of every row unprefetched
+      const std::ptrdiff_t pf_skip =
+          (j + 1 < ny ? (std::ptrdiff_t) sy_ : (std::ptrdiff_t) (sz_ - (std::size_t) (ny - 1) * sy_)) - nx;
       RowOut<S, A> ro;
       ro.dst = dst;
       ro.nx = nx;
@@ -596,7 +601,8 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           V a[Q];
           // 19 read streams are more than the hardware prefetchers follow at once: ask for each
           // stream's lines a few ahead (distance measured, doc/benchmarks.rst)
-          for (int q = 0; q < Q; ++q) __builtin_prefetch(src[q] + i + PREFETCH_AHEAD, 0, 3);
+          const std::ptrdiff_t pf = i + PREFETCH_AHEAD + (i + PREFETCH_AHEAD >= nx ? pf_skip : 0);
+          for (int q = 0; q < Q; ++q) __builtin_prefetch(src[q] + pf, 0, 3);
           load_all<S, A>(src, (std::size_t) i, a, seq);
           // the force of these nodes, in double (the velocity output's) and in A
           DV gxd = DV{} + fc.g[0], gyd = DV{} + fc.g[1], gzd = DV{} + fc.g[2];
@@ -840,6 +846,53 @@ std::size_t Lattice::face_size(int dim) const
   return 5 * (std::size_t) (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
 }
 
+namespace {
+// Copy the five crossing populations of the nodes in [lo, hi) to or from a face message (five
+// values per node, nodes in k, j, i order). One population at a time: on an x face the nodes are
+// one per row, so the halo column of each array is a constant stride the hardware prefetcher
+// follows, where five arrays per node (and a precision switch per value) left every store a
+// separate miss.
+template <bool PACK, class S>
+void copy_face(S *const *arr, const int lo[3], const int hi[3], std::size_t sy, std::size_t sz, std::size_t origin,
+               double *buf)
+{
+  for (int a = 0; a < 5; ++a) {
+    S *p = arr[a] + origin;
+    std::size_t m = (std::size_t) a;
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j) {
+        S *row = p + (std::ptrdiff_t) j * (std::ptrdiff_t) sy + (std::ptrdiff_t) k * (std::ptrdiff_t) sz;
+        for (int i = lo[0]; i < hi[0]; ++i, m += 5) {
+          if constexpr (PACK)
+            buf[m] = (double) row[i];
+          else
+            row[i] = (S) buf[m];
+        }
+      }
+  }
+}
+}    // namespace
+
+template <bool PACK> void Lattice::face_copy(int dim, int layer, int sign, const double *in, double *out) const
+{
+  int lo[3], hi[3];
+  face_ranges(dim, lo, hi);
+  lo[dim] = layer;
+  hi[dim] = layer + 1;
+  const Crossing cr = crossing(dim, sign);
+  const std::size_t origin = idx(0, 0, 0);
+  double *buf = PACK ? out : const_cast<double *>(in);
+  if (prec_ == Precision::FP64) {
+    double *arr[5];
+    for (int a = 0; a < 5; ++a) arr[a] = fs<double>(cr.q[a]);
+    copy_face<PACK>(arr, lo, hi, sy_, sz_, origin, buf);
+  } else {
+    float *arr[5];
+    for (int a = 0; a < 5; ++a) arr[a] = fs<float>(cr.q[a]);
+    copy_face<PACK>(arr, lo, hi, sy_, sz_, origin, buf);
+  }
+}
+
 void Lattice::pack_face(int dim, int side, double *buf) const
 {
   if (dim == 0 && xcap_current_) {
@@ -856,36 +909,12 @@ void Lattice::pack_face(int dim, int side, double *buf) const
       }
     return;
   }
-  int lo[3], hi[3];
-  face_ranges(dim, lo, hi);
-  const int layer = side ? n_[dim] - 1 : 0;
-  lo[dim] = layer;
-  hi[dim] = layer + 1;
-  const Crossing cr = crossing(dim, side ? 1 : -1);
-  std::size_t m = 0;
-  for (int k = lo[2]; k < hi[2]; ++k)
-    for (int j = lo[1]; j < hi[1]; ++j)
-      for (int i = lo[0]; i < hi[0]; ++i) {
-        const std::size_t id = idx(i, j, k);
-        for (int a = 0; a < 5; ++a) buf[m++] = stored(cr.q[a], id);
-      }
+  face_copy<true>(dim, side ? n_[dim] - 1 : 0, side ? 1 : -1, nullptr, buf);
 }
 
 void Lattice::unpack_face(int dim, int side, const double *buf)
 {
-  int lo[3], hi[3];
-  face_ranges(dim, lo, hi);
-  const int layer = side ? n_[dim] : -1;
-  lo[dim] = layer;
-  hi[dim] = layer + 1;
-  const Crossing cr = crossing(dim, side ? -1 : 1);
-  std::size_t m = 0;
-  for (int k = lo[2]; k < hi[2]; ++k)
-    for (int j = lo[1]; j < hi[1]; ++j)
-      for (int i = lo[0]; i < hi[0]; ++i) {
-        const std::size_t id = idx(i, j, k);
-        for (int a = 0; a < 5; ++a) set_halo_stored(cr.q[a], id, buf[m++]);
-      }
+  face_copy<false>(dim, side ? n_[dim] : -1, side ? -1 : 1, buf, nullptr);
 }
 
 void Lattice::periodic_self(int dim)

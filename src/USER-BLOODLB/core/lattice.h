@@ -211,6 +211,8 @@ class Lattice {
   std::vector<double> xcap_[2];
   double *f64(int q) const;
   void set_halo_stored(int q, std::size_t id, double v);
+  // pack (PACK) or unpack the crossing populations of sign `sign` of layer `layer` along dim
+  template <bool PACK> void face_copy(int dim, int layer, int sign, const double *in, double *out) const;
   template <class S> S *fs(int q) const { return reinterpret_cast<S *>(f_.get()) + q * stride_; }
   // S: storage type, A: arithmetic type
   template <class S, class A, int FMODE, bool NT, bool VOUT, bool PHASE>

@@ -97,14 +97,18 @@ int le_source_start(int side, int gx0, LeShift sh, int nx_global)
 
 void le_unpack(Lattice &lat, int side, const double *row, int nx_global, int gx0, LeShift sh)
 {
+  le_unpack(lat, side, row, nx_global, gx0, sh, lat.x_wrap());
+}
+
+void le_unpack(Lattice &lat, int side, const double *row, int nx_global, int gx0, LeShift sh, bool x_halo)
+{
   const int j = side ? lat.ny() : -1;
   const Crossing cr = crossing(1, side ? -1 : 1);
   const int start = le_source_start(side, gx0, sh, nx_global);
   const double s = sh.s;
   for (int k = 0; k < lat.nz(); ++k) {
     const double *rk = row + (std::size_t) k * nx_global * 5;
-    // with the x halo filled before y (set_x_wrap) the halo columns get their image too
-    const int i0 = lat.x_wrap() ? -1 : 0, i1 = lat.x_wrap() ? lat.nx() + 1 : lat.nx();
+    const int i0 = x_halo ? -1 : 0, i1 = x_halo ? lat.nx() + 1 : lat.nx();
     for (int i = i0; i < i1; ++i) {
       // the two neighbouring source nodes a (lower index) and b = a+1, cyclic in x
       int a = start + i;

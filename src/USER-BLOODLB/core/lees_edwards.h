@@ -40,7 +40,10 @@ void le_pack(const Lattice &lat, int side, double V, int i0, int i1, double *out
 
 // Fill a y halo from a global row of boosted populations, row[(k*Nx + gx)*5 + a], for the local
 // x range whose first node has global index gx0. side 0: bottom halo, side 1: top halo.
+// x_halo: also the halo's x halo columns (local x = -1 and nx; needs the row one node further on
+// each side); the default is the lattice's x_wrap(). A node's value depends on its global x only.
 void le_unpack(Lattice &lat, int side, const double *row, int nx_global, int gx0, LeShift sh);
+void le_unpack(Lattice &lat, int side, const double *row, int nx_global, int gx0, LeShift sh, bool x_halo);
 
 // Global x indices (cyclic, count nx_local+1 starting at the returned value) a block needs from
 // the opposite boundary layer for the given side of its halo.
