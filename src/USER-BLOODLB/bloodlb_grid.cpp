@@ -60,7 +60,8 @@ std::size_t runs_size(const std::vector<std::pair<int, int>> &runs, int nz)
 void DistributedLattice::exchange(double offset, double U, const Forcing *force)
 {
   // order: x (only if the sweep did not already fill it), y including x halos, z including both;
-  // with several ranks along x: y on interior x, then x including y halos, then z
+  // with several ranks along x: y on interior x, then x including y halos (or both in one round,
+  // below), then z
   const bool xwrap = lat_.x_wrap();
   ++times_.calls;
   if (xwrap && !lat_.x_halo_current()) {
