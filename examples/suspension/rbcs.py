@@ -62,20 +62,27 @@ def contact_strength(gdot, a, delta=1.0):
     return 6.0 * np.pi * MU * gdot * delta ** 3
 
 
-def script(g, ca, gdot, steps, lam=5.0, contact=True, dump_every=0, thermo_every=100, ibm=""):
+# the single changes of run.py --vary (doc/cells_validation.rst, why dense boxes folded): factors
+# on the contact strength, k_c and k_d, the contact range and cutoff (dx), the bending reference
+VARY = dict(contact=1.0, kc=1.0, kd=1.0, range=0.0, theta0="")
+
+
+def script(g, ca, gdot, steps, lam=5.0, contact=True, dump_every=0, thermo_every=100, ibm="", vary=None):
     """LAMMPS input: the packed cells (cells.data) sheared at gdot for `steps` at capillary
     number ca and viscosity ratio lam; thermo: step, strain, sigma^p_xy and the fluid's sigma^f_xy
     (compute bloodlb/stress, each node with its own viscosity), contact energy, largest |V/V0 - 1| and |A/A0 - 1|. dump_every > 0: unwrapped vertex positions
-    to cells.dump (for the overlap check)."""
+    to cells.dump (for the overlap check and fold.py). vary: changes of VARY's keys."""
+    v = dict(VARY, **(vary or {}))
     gs = MU * gdot * g["a"] / ca
     s = g["scale"]
     # area and volume: the healthy ratios, but never softer than at Ca = CA_AREA (see the top)
     ga = max(gs, MU * gdot * g["a"] / CA_AREA)
     gb = max(gs, MU * gdot * g["a"] / CA_BEND)
-    mu0, kc, kd, ka, kv = gs, 2.4e-4 / 6.3e-3 * s ** 2 * gb, ga, 49.0 * ga, 50.0 * ga / s
+    mu0, kc, kd, ka, kv = gs, 2.4e-4 / 6.3e-3 * s ** 2 * gb * v["kc"], ga * v["kd"], 49.0 * ga, 50.0 * ga / s
     lmax = 2.5 * g["edge_max"]    # (the search must allow the edges cells stretched at high Ca reach)
     skin = 1.0    # vertices move up to gdot L / 2 dt per step: rebuild every ~10 steps, not every 2
-    cut = 1.0 + lmax + skin + 0.5
+    rng = float(v["range"]) or 1.0
+    cut = rng + lmax + skin + 0.5
     out = f"""units lj
 atom_style bloodlb/membrane
 boundary p p p
@@ -89,7 +96,7 @@ bond_coeff 1 mu0 {mu0!r} kBT 1.0 x0 0.4545 m 2
 angle_style bloodlb/area
 angle_coeff 1 kd {kd!r}
 dihedral_style bloodlb/bending
-dihedral_coeff 1 kc {kc!r}
+dihedral_coeff 1 kc {kc!r}{f" theta0 {v['theta0']}" if v["theta0"] else ""}
 special_bonds lj/coul 0 1 1
 neighbor {skin!r} bin
 neigh_modify every 1 delay 0 check yes
@@ -100,7 +107,8 @@ fix shape all bloodlb/cell ka {ka!r} kv {kv!r}
 fix ibm all bloodlb/ibm fluid fl {ibm}
 """
     if contact:
-        out += (f"fix touch all bloodlb/contact strength {contact_strength(gdot, g['a'])!r} lmax {lmax!r}\n"
+        out += (f"fix touch all bloodlb/contact strength {v['contact'] * contact_strength(gdot, g['a'])!r} lmax {lmax!r}"
+                + (f" range {rng!r} cutoff {rng!r}" if v["range"] else "") + "\n"
                 "fix_modify touch energy yes\n")
     if lam != 1.0:
         out += f"fix inner all bloodlb/contrast fluid fl lambda {lam!r}\n"

@@ -82,16 +82,19 @@ def viscosity(a):
             work = os.path.join(a.scratch, f"rbc_phi{phi:g}_ca{ca:g}_lam{a.lam:g}_s{a.seed}" +
                                 (f"_b{box:g}" if box != rbcs.BOX else "") +
                                 (f"_c{nc}" if a.rbc_cells else "") + (f"_n{a.mesh_n}" if a.mesh_n != 4 else "") +
-                                (f"_drag{a.drag}" if a.drag else ""))
+                                (f"_drag{a.drag}" if a.drag else "") + (f"_st{a.stencil}" if a.stencil != "2" else "") + "".join(f"_{kv}" for kv in a.vary) +
+                                ("_nocontact" if a.no_contact else ""))
             g = rbcs.build(work, a.rbc_mesh, nc, phi, seed=a.seed, box=box, n=a.mesh_n)
             steps = int(round(a.strains / a.gdot))
             t0 = time.time()
             failed = 0
             if not (a.reuse and os.path.exists(os.path.join(work, "log.rbc"))):
                 try:
-                    ibm = f"every {a.every}" + (f" drag {a.drag}" if a.drag else "")
-                    run_lammps(a.lmp, work, rbcs.script(g, ca, a.gdot, steps, lam=a.lam, thermo_every=50, ibm=ibm),
-                               "rbc", timeout=None)
+                    ibm = f"every {a.every}" + (f" drag {a.drag}" if a.drag else "") + \
+                        (f" stencil {a.stencil}" if a.stencil != "2" else "")
+                    run_lammps(a.lmp, work, rbcs.script(g, ca, a.gdot, steps, lam=a.lam, thermo_every=50, ibm=ibm,
+                                                        contact=not a.no_contact, dump_every=a.dump,
+                                                        vary=vary(a.vary)), "rbc", timeout=None)
                 except RuntimeError:
                     pass
             log = open(os.path.join(work, "log.rbc")).read()
@@ -127,6 +130,17 @@ def viscosity(a):
         for r in rows:
             f.write(",".join(f"{r[k]:.6g}" for k in keys) + "\n")
     plot_rbc()
+
+
+def vary(items):
+    """--vary KEY=VALUE ... as rbcs.script's vary (numbers, or text for theta0)."""
+    out = {}
+    for kv in items:
+        k, _, val = kv.partition("=")
+        if k not in rbcs.VARY:
+            sys.exit(f"--vary: unknown key {k!r} (one of {', '.join(rbcs.VARY)})")
+        out[k] = val if isinstance(rbcs.VARY[k], str) else float(val)
+    return out
 
 
 def append_series(r, t, gdot):
@@ -268,7 +282,12 @@ def main():
     ap.add_argument("--drag", default="", help="(--phi) fix bloodlb/ibm drag none|auto|ZETA (default: not given; the keyword "
                          "comes with branch k1's fix bloodlb/ibm)")
     ap.add_argument("--overlap", action="store_true")
-    ap.add_argument("--no-contact", action="store_true", help="(--overlap) without fix bloodlb/contact")
+    ap.add_argument("--no-contact", action="store_true", help="without fix bloodlb/contact")
+    ap.add_argument("--stencil", default="2", help="(--phi) fix bloodlb/ibm stencil")
+    ap.add_argument("--dump", type=int, default=0, help="(--phi) the vertices to cells.dump every N steps (fold.py)")
+    ap.add_argument("--vary", nargs="+", default=[], metavar="KEY=VALUE",
+                    help="(--phi) one change of the scene: contact=F, kc=F, kd=F (factors on the contact "
+                         "strength and the moduli), range=R (contact range and cutoff, dx), theta0=sphere")
     ap.add_argument("--plot-only", action="store_true")
     ap.add_argument("--reuse", action="store_true", help="(--phi) read the runs' logs in --scratch, do not rerun")
     a = ap.parse_args()
