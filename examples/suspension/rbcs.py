@@ -67,11 +67,14 @@ def contact_strength(gdot, a, delta=1.0):
 VARY = dict(contact=1.0, kc=1.0, kd=1.0, range=0.0, theta0="")
 
 
-def script(g, ca, gdot, steps, lam=5.0, contact=True, dump_every=0, thermo_every=100, ibm="", vary=None):
+def script(g, ca, gdot, steps, lam=5.0, contact=True, dump_every=0, thermo_every=100, ibm="", vary=None,
+           drag="auto"):
     """LAMMPS input: the packed cells (cells.data) sheared at gdot for `steps` at capillary
     number ca and viscosity ratio lam; thermo: step, strain, sigma^p_xy and the fluid's sigma^f_xy
     (compute bloodlb/stress, each node with its own viscosity), contact energy, largest |V/V0 - 1| and |A/A0 - 1|. dump_every > 0: unwrapped vertex positions
-    to cells.dump (for the overlap check and fold.py). vary: changes of VARY's keys."""
+    to cells.dump (for the overlap check and fold.py). vary: changes of VARY's keys. drag: fix
+    bloodlb/ibm's friction coupling, auto by default: without it (none) the cells of a dense box
+    fold within 1.5-2 strains (doc/cells_validation.rst); ibm: its other keywords."""
     v = dict(VARY, **(vary or {}))
     gs = MU * gdot * g["a"] / ca
     s = g["scale"]
@@ -104,7 +107,7 @@ comm_modify cutoff {cut!r}
 timestep 1.0
 fix fl all bloodlb/fluid dx 1.0 viscosity {MU!r} density 1.0 init couette
 fix shape all bloodlb/cell ka {ka!r} kv {kv!r}
-fix ibm all bloodlb/ibm fluid fl {ibm}
+fix ibm all bloodlb/ibm fluid fl drag {drag} {ibm}
 """
     if contact:
         out += (f"fix touch all bloodlb/contact strength {v['contact'] * contact_strength(gdot, g['a'])!r} lmax {lmax!r}"

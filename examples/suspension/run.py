@@ -82,7 +82,7 @@ def viscosity(a):
             work = os.path.join(a.scratch, f"rbc_phi{phi:g}_ca{ca:g}_lam{a.lam:g}_s{a.seed}" +
                                 (f"_b{box:g}" if box != rbcs.BOX else "") +
                                 (f"_c{nc}" if a.rbc_cells else "") + (f"_n{a.mesh_n}" if a.mesh_n != 4 else "") +
-                                (f"_drag{a.drag}" if a.drag else "") + (f"_st{a.stencil}" if a.stencil != "2" else "") + "".join(f"_{kv}" for kv in a.vary) +
+                                (f"_drag{a.drag}" if a.drag != "none" else "") + (f"_st{a.stencil}" if a.stencil != "2" else "") + "".join(f"_{kv}" for kv in a.vary) +
                                 ("_nocontact" if a.no_contact else ""))
             g = rbcs.build(work, a.rbc_mesh, nc, phi, seed=a.seed, box=box, n=a.mesh_n)
             steps = int(round(a.strains / a.gdot))
@@ -90,11 +90,10 @@ def viscosity(a):
             failed = 0
             if not (a.reuse and os.path.exists(os.path.join(work, "log.rbc"))):
                 try:
-                    ibm = f"every {a.every}" + (f" drag {a.drag}" if a.drag else "") + \
-                        (f" stencil {a.stencil}" if a.stencil != "2" else "")
+                    ibm = f"every {a.every}" + (f" stencil {a.stencil}" if a.stencil != "2" else "")
                     run_lammps(a.lmp, work, rbcs.script(g, ca, a.gdot, steps, lam=a.lam, thermo_every=50, ibm=ibm,
                                                         contact=not a.no_contact, dump_every=a.dump,
-                                                        vary=vary(a.vary)), "rbc", timeout=None)
+                                                        vary=vary(a.vary), drag=a.drag), "rbc", timeout=None)
                 except RuntimeError:
                     pass
             log = open(os.path.join(work, "log.rbc")).read()
@@ -115,7 +114,7 @@ def viscosity(a):
             d_eta = abs(q[0].mean() - q[1].mean()) / (rbcs.MU * a.gdot)
             r = dict(phi=g["phi"], ca=ca, lam=a.lam, n=g["n_cells"], strains=t["v_strain"][-1], eta=eta, d_eta=d_eta,
                      dA=t["f_shape[3]"][-1], dV=t["f_shape[4]"][-1], seed=a.seed, failed=failed, wall=wall,
-                     box=box, a=g["a"], nv=g["nv"], drag=0.0 if not a.drag or a.drag == "none" else 1.0)
+                     box=box, a=g["a"], nv=g["nv"], drag=0.0 if a.drag == "none" else 1.0)
             rows.append(r)
             if t["v_strain"][-1] >= 6:
                 append_series(r, t, a.gdot)
@@ -184,31 +183,31 @@ def plot_rbc():
     hh = h[hydrodynamic_phi(h, 3.93) <= 0.6]    # the fit's range
     ax.plot(hh, pries(hydrodynamic_phi(hh, 3.93)), "k--", lw=0.8,
             label="the same at the IB's hydrodynamic phi (a = 3.9 dx)")
-    base = (rows["box"] == rbcs.BOX) & (rows["nv"] == 162) & (rows["strains"] <= 3.5) & (rows["drag"] == 0)
-    for idx, ca in enumerate(sorted(set(rows["ca"]))):
-        for lam, m in ((1.0, "o"), (5.0, "s")):
-            for bad in (0, 1):
-                s2 = base & (rows["ca"] == ca) & (rows["lam"] == lam) & (rows["failed"] == bad)
-                if s2.any():
-                    ax.errorbar(rows["phi"][s2], rows["eta"][s2], yerr=rows["d_eta"][s2], fmt=m, capsize=3,
-                                color=f"C{idx}", mfc="none" if bad else f"C{idx}",
-                                label=f"Ca {ca:g}, lambda {lam:g}" + (" (stopped early)" if bad else ", 3 strains"))
-    other = ~base
-    marks = iter("^vD*Ph")
-    for k in np.flatnonzero(other):
-        r = rows[k]
-        ax.errorbar([r["phi"] + 0.006 * (k % 3)], [r["eta"]], yerr=[r["d_eta"]], fmt=next(marks, "x"), capsize=3,
-                    color="C2" if r["ca"] < 0.1 else "C3",
-                    mfc="none" if r["failed"] else None,
-                    label=f"Ca {r['ca']:g}, lambda {r['lam']:g}: box {r['box']:g}, a {r['a']:.1f} dx, "
-                          f"{r['nv']:.0f} v, {r['strains']:.3g} strains" + (", drag auto" if r["drag"] else "") +
-                          (" (stopped)" if r["failed"] else ""))
+    std = (rows["box"] == rbcs.BOX) & (rows["nv"] == 162) & (rows["lam"] == 5)
+    # the friction-coupled 10-strain runs (the dense boxes' fix) and the 3-strain runs without it
+    fixed = std & (rows["drag"] == 1) & (rows["strains"] >= 9.99)
+    before = std & (rows["drag"] == 0) & (rows["strains"] <= 3.5)
+    for idx, ca in enumerate(sorted(set(rows["ca"][fixed | before]))):
+        s2 = fixed & (rows["ca"] == ca)
+        if s2.any():
+            o = np.argsort(rows["phi"][s2])
+            ax.errorbar(rows["phi"][s2][o], rows["eta"][s2][o], yerr=rows["d_eta"][s2][o], fmt="s-", capsize=3,
+                        color=f"C{idx}", label=f"Ca {ca:g}, lambda 5, drag auto: strains 5-10 of 10")
+        for bad in (0, 1):
+            s2 = before & (rows["ca"] == ca) & (rows["failed"] == bad)
+            if s2.any():
+                ax.errorbar(rows["phi"][s2], rows["eta"][s2], yerr=rows["d_eta"][s2], fmt="o", capsize=3,
+                            color=f"C{idx}", alpha=0.5, mfc="none" if bad else f"C{idx}",
+                            label=f"Ca {ca:g}, lambda 5, drag none: " + ("stopped early" if bad else "3 strains"))
+    other = ~(fixed | before)
+    ax.plot(rows["phi"][other], rows["eta"][other], "x", color="0.5", ms=4,
+            label="the other runs of suspension_rbc.csv (single changes)")
     ax.set_xlabel("haematocrit phi")
     ax.set_ylabel("relative viscosity eta_r")
     ax.set_xlim(0, 0.5)
     ax.set_ylim(1, 16)
     ax.legend(fontsize=6.5, loc="upper left")
-    ax.set_title("reduced RBC suspensions (16^3 box, 162-vertex cells, a = 3.9 dx, unless noted)", fontsize=8)
+    ax.set_title("reduced RBC suspensions (16^3 box, 162-vertex cells, a = 3.9 dx)", fontsize=8)
     if os.path.exists(CSV_SERIES):
         ser = np.atleast_1d(np.genfromtxt(CSV_SERIES, delimiter=",", names=True))
         keys = sorted(set(zip(ser["phi"], ser["ca"], ser["lam"], ser["box"], ser["a"], ser["nv"], ser["seed"],
@@ -237,7 +236,8 @@ def overlap(a):
     steps = per * int(round(2 * a.strains))
     try:
         out = run_lammps(a.lmp, work, rbcs.script(g, a.ca[0], a.gdot, steps, lam=a.lam, contact=not a.no_contact,
-                                                  dump_every=per, thermo_every=per, ibm=f"every {a.every}"),
+                                                  dump_every=per, thermo_every=per, ibm=f"every {a.every}",
+                                                  drag=a.drag),
                          "overlap", timeout=None)
         failed = None
     except RuntimeError:
@@ -279,8 +279,8 @@ def main():
     ap.add_argument("--mesh-n", type=int, default=4, help="(--phi) rbc_mesh --n: 4 is 162 vertices, 8 is 642")
     ap.add_argument("--strains", type=float, default=4.0)
     ap.add_argument("--every", type=int, default=1, help="fix bloodlb/ibm every K")
-    ap.add_argument("--drag", default="", help="(--phi) fix bloodlb/ibm drag none|auto|ZETA (default: not given; the keyword "
-                         "comes with branch k1's fix bloodlb/ibm)")
+    ap.add_argument("--drag", default="auto", help="fix bloodlb/ibm drag none|auto|ZETA for the RBC runs (default auto: "
+                         "with none the dense boxes fold, doc/cells_validation.rst)")
     ap.add_argument("--overlap", action="store_true")
     ap.add_argument("--no-contact", action="store_true", help="without fix bloodlb/contact")
     ap.add_argument("--stencil", default="2", help="(--phi) fix bloodlb/ibm stencil")
