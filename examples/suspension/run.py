@@ -214,8 +214,9 @@ def plot_rbc():
                               ser["drag"])))
         for k in keys:
             sel = np.all([ser[n] == v for n, v in zip(SERIES_KEYS[:8], k)], axis=0)
-            ax2.plot(ser["strain"][sel], ser["eta"][sel], "o-", ms=3,
-                     label=f"phi {k[0]:g}, Ca {k[1]:g}, lambda {k[2]:g}, a {k[4]:.1f} dx, {k[5]:.0f} v, seed {k[6]:g}")
+            ax2.plot(ser["strain"][sel], ser["eta"][sel], marker="o", ms=3,
+                     label=f"phi {k[0]:g}, Ca {k[1]:g}, lambda {k[2]:g}, a {k[4]:.1f} dx, {k[5]:.0f} v, seed {k[6]:g}"
+                          + (", drag auto" if k[7] else ""), ls="-" if k[7] else ":")
         ax2.axhline(pries(0.2), color="k", lw=0.8)
         ax2.axhline(pries(hydrodynamic_phi(0.2, 3.93)), color="k", ls="--", lw=0.8)
         ax2.set_xlabel("strain")
