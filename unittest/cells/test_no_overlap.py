@@ -3,7 +3,8 @@ fast guard of examples/suspension/run.py --overlap; the scene is examples/suspen
 18 biconcave cells (162 vertices, radius about 4 dx) packed at phi = 0.4 by python/bloodlb_pack.py
 in a 16^3 box (phi = 0.45 needs 20 cells and a minute of packing: that is the example's run),
 Ca = 5.5, lambda = 5 (fix bloodlb/contrast), fix bloodlb/contact, fix bloodlb/ibm every 5, Lees-
-Edwards shear over 1.5 strains with the cells crossing the periodic and sheared boundaries.
+Edwards shear over 1.5 strains with the cells crossing the periodic and sheared boundaries, and the
+scene's friction coupling (fix bloodlb/ibm drag auto, rbcs.script).
 
 1. The checker can fail: the packed state has no vertex inside another cell (largest winding
    number 0 to round-off); with cell 2 replaced by a copy of cell 1 moved 1.5 dx in its plane
