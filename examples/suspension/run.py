@@ -185,7 +185,7 @@ def plot_rbc():
             label="the same at the IB's hydrodynamic phi (a = 3.9 dx)")
     std = (rows["box"] == rbcs.BOX) & (rows["nv"] == 162) & (rows["lam"] == 5)
     # the friction-coupled 10-strain runs (the dense boxes' fix) and the 3-strain runs without it
-    fixed = std & (rows["drag"] == 1) & (rows["strains"] >= 9.99)
+    fixed = std & (rows["drag"] == 1) & (rows["strains"] >= 9.99) & (rows["seed"] == 1)
     before = std & (rows["drag"] == 0) & (rows["strains"] <= 3.5)
     for idx, ca in enumerate(sorted(set(rows["ca"][fixed | before]))):
         s2 = fixed & (rows["ca"] == ca)
