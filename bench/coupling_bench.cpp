@@ -3,9 +3,10 @@
 // slicing drops out: the sweep alone; with the velocity output in the coupled field's layout (a
 // node's three components together) written component by component (the generic path) and as
 // whole streamed vectors; with the spread force of N particles' trilinear stencils (2x2x2 nodes
-// at random points) as a per-node field read at every node (dense) and held in chunks, the
-// chunks built every step as fix bloodlb/fluid does. Usage: coupling_bench nx ny nz N steps
+// at random points) as a per-node field read at every node (dense) and held in chunks, spread
+// and the chunks built every step as fix bloodlb/fluid does (chunk_build: that alone). Usage: coupling_bench nx ny nz N steps
 // rounds; by hand (build/coupling_bench), numbers in doc/benchmarks.rst.
+#include "coupling.h"
 #include "force_chunks.h"
 #include "cpu_time.h"
 #include "lattice.h"
@@ -74,22 +75,29 @@ int main(int argc, char **argv)
     }
   ChunkedForce chunks;
   chunks.reset(nx, ny, nz);
-  // what fix bloodlb/fluid does each step: mark the stencils' nodes, commit, set their forces
-  // (there read from the spread field, whose lines the spreading has just brought in; here each
-  // stencil node's share of its particle's force, so that the cost is the chunks', and a node
-  // two stencils share keeps the last share: the values do not matter for the timing)
+  // what a step of two-way coupling does besides the sweep: spread each particle's force into
+  // the coupled field (a node's three components together, rows padded as the halo field's),
+  // then fix bloodlb/fluid's build of the chunks from the stencils' rows (ChunkedForce::build,
+  // which zeroes what it reads)
+  AlignedVector spread_field(u.size(), 0.0);
+  double *origin = spread_field.data() + 2 * sy + 2 * sz;
+  std::vector<int> runs;
+  for (const auto &p : pts)
+    for (int c = 0; c < 4; ++c) runs.insert(runs.end(), {p.i, p.i + 2, p.j + (c & 1), p.k + (c >> 1)});
   auto build = [&]() {
-    chunks.clear();
-    for (const auto &p : pts)
-      for (int c = 0; c < 4; ++c) chunks.mark(p.i, p.i + 2, p.j + (c & 1), p.k + (c >> 1));
-    chunks.commit();
-    for (const auto &p : pts)
-      for (int c = 0; c < 8; ++c) {
-        const int a = c & 1, b = (c >> 1) & 1, e = c >> 2;
-        const double w = (a ? p.w[0] : 1 - p.w[0]) * (b ? p.w[1] : 1 - p.w[1]) * (e ? p.w[2] : 1 - p.w[2]);
-        const double f[3] = {w * p.f[0], w * p.f[1], w * p.f[2]};
-        chunks.set(p.i + a, p.j + b, p.k + e, f);
+    for (const auto &p : pts) {
+      coupling::AxisStencil st;
+      st.n = 2;
+      st.lo[0] = p.i;
+      st.lo[1] = p.j;
+      st.lo[2] = p.k;
+      for (int d = 0; d < 3; ++d) {
+        st.w[d][1] = p.w[d];
+        st.w[d][0] = 1.0 - p.w[d];
       }
+      coupling::spread(st, origin, (std::ptrdiff_t) (sy / 3), (std::ptrdiff_t) (sz / 3), p.f);
+    }
+    chunks.build(origin, (std::ptrdiff_t) (sy / 3), (std::ptrdiff_t) (sz / 3), runs, 0, 1.0);
   };
   Forcing fc;
   fc.omega = 1.0 / 0.8;
@@ -123,7 +131,7 @@ int main(int argc, char **argv)
   std::printf("coupling %dx%dx%d N=%d (%zu chunks of %d):", nx, ny, nz, np, chunks.chunks(), Lattice::chunk_width());
   for (int v = 0; v < 6; ++v) std::printf(" %s_ms=%.3f", name[v], 1e3 * best[v]);
   std::printf("\ncoupling shares of the fluid sweep: vout_split=%.3f vout_vector=%.3f twoway_dense=%.3f "
-              "twoway_chunks=%.3f (of which the chunks' build %.3f)\n", best[1] / best[0] - 1, best[2] / best[0] - 1,
+              "twoway_chunks=%.3f (of which spreading and the chunks' build %.3f)\n", best[1] / best[0] - 1, best[2] / best[0] - 1,
               best[3] / best[0] - 1, best[4] / best[0] - 1, best[5] / best[0]);
   return 0;
 }

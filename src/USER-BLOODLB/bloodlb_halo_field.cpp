@@ -92,17 +92,24 @@ void HaloField::clear()
     std::fill(u_.begin(), u_.end(), 0.0);
     all_dirty_ = false;
   } else if (blo_[0] < bhi_[0]) {
+    const int own0 = dec_.lo(0), own1 = dec_.lo(0) + dec_.count(0);
     const bool bb = use_bounding_box();
     const std::size_t nb = bb ? 1 : boxes_.size() / 6;
     for (std::size_t b = 0; b < nb; ++b) {
       const int *lo = bb ? blo_ : &boxes_[6 * b], *hi = bb ? bhi_ : &boxes_[6 * b + 3];
       for (int k = lo[2]; k < hi[2]; ++k)
         for (int j = lo[1]; j < hi[1]; ++j) {
-          double *row = u_.data() + at(lo[0], j, k);
-          std::fill(row, row + 3 * (hi[0] - lo[0]), 0.0);
+          double *row = u_.data() + at(0, j, k);
+          if (owned_zero_ && j >= 0 && j < n_[1] && k >= 0 && k < n_[2]) {
+            // only the parts of the row outside this rank's own x segment
+            std::fill(row + 3 * lo[0], row + 3 * std::max(lo[0], std::min(hi[0], own0)), 0.0);
+            std::fill(row + 3 * std::min(hi[0], std::max(lo[0], own1)), row + 3 * hi[0], 0.0);
+          } else
+            std::fill(row + 3 * lo[0], row + 3 * hi[0], 0.0);
         }
     }
   }
+  owned_zero_ = false;
   for (int d = 0; d < 3; ++d) blo_[d] = bhi_[d] = 0;
   boxes_.clear();
   box_volume_ = 0;
@@ -127,29 +134,56 @@ void HaloField::owned_runs(std::vector<int> &runs) const
   }
 }
 
+void HaloField::owned_chunks(ChunkedForce &out, double scale)
+{
+  runs_.clear();
+  owned_runs(runs_);
+  out.build(u_.data() + at(dec_.lo(0), 0, 0), (std::ptrdiff_t) NX_, (std::ptrdiff_t) (NX_ * NY_), runs_, dec_.lo(0),
+            scale);
+  owned_zero_ = !all_dirty_;
+}
+
+void HaloField::row_hulls(const int lo[3], const int hi[3], std::vector<int> &rows)
+{
+  rows.clear();
+  if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2] || blo_[0] >= bhi_[0]) return;
+  const int ny = hi[1] - lo[1];
+  hull_.assign(2 * (std::size_t) ny * (hi[2] - lo[2]), 0);    // x0, x1 per row; empty: x0 >= x1
+  const bool bb = use_bounding_box();
+  const std::size_t nb = bb ? 1 : boxes_.size() / 6;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int *bl = bb ? blo_ : &boxes_[6 * b], *bh = bb ? bhi_ : &boxes_[6 * b + 3];
+    int l[3], h[3];
+    for (int d = 0; d < 3; ++d) {
+      l[d] = std::max(bl[d], lo[d]);
+      h[d] = std::min(bh[d], hi[d]);
+    }
+    if (l[0] >= h[0] || l[1] >= h[1] || l[2] >= h[2]) continue;
+    for (int k = l[2]; k < h[2]; ++k)
+      for (int j = l[1]; j < h[1]; ++j) {
+        int *x = &hull_[2 * ((std::size_t) (j - lo[1]) + (std::size_t) ny * (k - lo[2]))];
+        if (x[0] >= x[1]) {
+          x[0] = l[0];
+          x[1] = h[0];
+        } else {
+          x[0] = std::min(x[0], l[0]);
+          x[1] = std::max(x[1], h[0]);
+        }
+      }
+  }
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j) {
+      const int *x = &hull_[2 * ((std::size_t) (j - lo[1]) + (std::size_t) ny * (k - lo[2]))];
+      if (x[0] < x[1]) rows.insert(rows.end(), {x[0], x[1], j, k});
+    }
+}
+
 namespace {
-// A reduce message: the box it covers (6 values) and then its rows, 3 values per node. An empty
-// box has no rows.
+// values of a box's nodes, 3 per node
 std::size_t box_values(const int lo[3], const int hi[3])
 {
   return 3 * (std::size_t) (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
 }
-void put_header(double *b, const int lo[3], const int hi[3])
-{
-  for (int d = 0; d < 3; ++d) {
-    b[d] = lo[d];
-    b[3 + d] = hi[d];
-  }
-}
-bool get_header(const double *b, int lo[3], int hi[3])
-{
-  for (int d = 0; d < 3; ++d) {
-    lo[d] = (int) b[d];
-    hi[d] = (int) b[3 + d];
-  }
-  return lo[0] < hi[0] && lo[1] < hi[1] && lo[2] < hi[2];
-}
-const int EMPTY_LO[3] = {0, 0, 0}, EMPTY_HI[3] = {0, 0, 0};
 }    // namespace
 
 // The rows of the interior y and z nodes over the whole x extent: each x rank of the same y and
@@ -188,6 +222,8 @@ void HaloField::x_rows()
 }
 
 // Adjoint of x_rows: what a rank holds on another's segment goes to that owner, which adds it.
+// A message is a row count, then per row (x0, x1, j, k) and its values: only the rows that what
+// spread and reduce wrote reaches, over their x extent.
 void HaloField::x_rows_reduce()
 {
   const int P0 = dec_.P[0];
@@ -200,36 +236,39 @@ void HaloField::x_rows_reduce()
     if (q == dec_.loc[0]) continue;
     const int peer = dec_.rank_of(q, dec_.loc[1], dec_.loc[2]);
     const int seg_lo[3] = {dec_.cut[0][q], 0, 0}, seg_hi[3] = {dec_.cut[0][q + 1], ny, nz};
-    const int mine_lo[3] = {dec_.lo(0), 0, 0}, mine_hi[3] = {dec_.lo(0) + dec_.count(0), ny, nz};
-    xrecv_[q].resize(6 + box_values(mine_lo, mine_hi));
+    xrecv_[q].resize(1 + (std::size_t) ny * nz * (4 + 3 * (std::size_t) dec_.count(0)));
     ex.recv(peer, TAG_FIELD_X_REDUCE, xrecv_[q].data(), xrecv_[q].size());
-    int lo[3], hi[3];
-    const bool any = clip(seg_lo, seg_hi, lo, hi);
+    row_hulls(seg_lo, seg_hi, rows_);
+    const std::size_t nr = rows_.size() / 4;
+    std::size_t len = 0;
+    for (std::size_t r = 0; r < nr; ++r) len += 3 * (std::size_t) (rows_[4 * r + 1] - rows_[4 * r]);
     std::vector<double> &b = xsend_[q];
-    b.resize(6 + (any ? box_values(lo, hi) : 0));
-    put_header(b.data(), any ? lo : EMPTY_LO, any ? hi : EMPTY_HI);
-    double *p = b.data() + 6;
-    if (any)
-      for (int k = lo[2]; k < hi[2]; ++k)
-        for (int j = lo[1]; j < hi[1]; ++j) {
-          const double *row = u_.data() + at(lo[0], j, k);
-          p = std::copy(row, row + 3 * (hi[0] - lo[0]), p);
-        }
+    b.resize(1 + 4 * nr + len);
+    b[0] = (double) nr;
+    double *p = b.data() + 1 + 4 * nr;
+    for (std::size_t r = 0; r < nr; ++r) {
+      const int *row = &rows_[4 * r];
+      for (int m = 0; m < 4; ++m) b[1 + 4 * r + m] = row[m];
+      const double *src = u_.data() + at(row[0], row[2], row[3]);
+      p = std::copy(src, src + 3 * (row[1] - row[0]), p);
+    }
     ex.send(peer, TAG_FIELD_X_REDUCE, b.data(), b.size());
   }
   ex.wait();
   for (int q = 0; q < P0; ++q) {
     if (q == dec_.loc[0]) continue;
-    int lo[3], hi[3];
-    if (!get_header(xrecv_[q].data(), lo, hi)) continue;
-    const double *b = xrecv_[q].data() + 6;
-    const int len = 3 * (hi[0] - lo[0]);
-    for (int k = lo[2]; k < hi[2]; ++k)
-      for (int j = lo[1]; j < hi[1]; ++j, b += len) {
-        double *row = u_.data() + at(lo[0], j, k);
-        for (int m = 0; m < len; ++m) row[m] += b[m];
-      }
-    touch(lo, hi);
+    const double *h = xrecv_[q].data();
+    const std::size_t nr = (std::size_t) h[0];
+    const double *b = h + 1 + 4 * nr;
+    for (std::size_t r = 0; r < nr; ++r) {
+      const int lo[3] = {(int) h[1 + 4 * r], (int) h[3 + 4 * r], (int) h[4 + 4 * r]};
+      const int hi[3] = {(int) h[2 + 4 * r], lo[1] + 1, lo[2] + 1};
+      const int len = 3 * (hi[0] - lo[0]);
+      double *row = u_.data() + at(lo[0], lo[1], lo[2]);
+      for (int m = 0; m < len; ++m) row[m] += b[m];
+      b += len;
+      touch(lo, hi);
+    }
   }
 }
 
@@ -327,7 +366,12 @@ void HaloField::face(int d, double offset, double jump)
 
 // Adjoint of face: the written part of each halo goes back to the neighbour, which adds it to
 // the layers it was filled from; across the sheared boundary each halo value is spread back onto
-// the two owner nodes it was interpolated from, with the same weights.
+// the two owner nodes it was interpolated from, with the same weights. A message is a row count,
+// then per row (start, length, j, k) in the receiver's frame (the layers along d counted from
+// the first it was filled from) and its values: only the halo rows that what spread and reduce
+// wrote reaches, over their x extent; across the sheared boundary the extent of the owner nodes
+// they were interpolated from (one more node; a start near an end wraps), every owner node's two
+// shares summed in one value.
 void HaloField::face_reduce(int d, double offset)
 {
   const int Nx = n_[0];
@@ -335,63 +379,88 @@ void HaloField::face_reduce(int d, double offset)
   const LeShift sh = le_shift(offset, Nx);
   const int up = face_tag(TAG_FIELD_REDUCE_UP, d), down = face_tag(TAG_FIELD_REDUCE_DOWN, d);
   NeighbourExchange ex(comm_);
-  std::vector<double> row;
   for (int side = 0; side < 2; ++side) {
-    int lo[3], hi[3], blo[3], bhi[3];
+    int lo[3], hi[3];
     box_ranges(d, lo, hi, side, true);
-    rbuf_[side].resize(6 + box_values(lo, hi));
-    const bool any = clip(lo, hi, blo, bhi);
-    if (any && fc.across[side]) {    // the shift moves values anywhere along x
-      blo[0] = 0;
-      bhi[0] = Nx;
-    }
-    sbuf_[side].resize(6 + (any ? box_values(blo, bhi) : 0));
-    double *b = sbuf_[side].data();
-    // the header gives the layers along d counted from the halo's first, the receiver's frame
-    if (any) {
-      const int rel_lo[3] = {blo[0], d == 1 ? blo[1] - lo[1] : blo[1], d == 2 ? blo[2] - lo[2] : blo[2]};
-      const int rel_hi[3] = {bhi[0], d == 1 ? bhi[1] - lo[1] : bhi[1], d == 2 ? bhi[2] - lo[2] : bhi[2]};
-      put_header(b, rel_lo, rel_hi);
-    } else
-      put_header(b, EMPTY_LO, EMPTY_HI);
-    b += 6;
-    if (any)
-      for (int k = blo[2]; k < bhi[2]; ++k)
-        for (int j = blo[1]; j < bhi[1]; ++j) {
-          const double *src = u_.data() + at(0, j, k);
-          if (!fc.across[side]) {
-            b = std::copy(src + 3 * blo[0], src + 3 * bhi[0], b);
-            continue;
-          }
-          std::fill(b, b + 3 * Nx, 0.0);
-          for (int i = 0; i < Nx; ++i) {
-            const ImageTap tp = image_tap(i, side, sh, Nx);
-            for (int c = 0; c < 3; ++c) {
-              b[3 * tp.a + c] += tp.wa * src[3 * i + c];
-              b[3 * tp.b + c] += (1.0 - tp.wa) * src[3 * i + c];
-            }
-          }
-          b += 3 * Nx;
+    const std::size_t slab_rows = (std::size_t) (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    rbuf_[side].resize(1 + slab_rows * (4 + 3 * (std::size_t) Nx));
+    row_hulls(lo, hi, rows_);
+    const std::size_t nr = rows_.size() / 4;
+    const bool across = fc.across[side];
+    // per row: the first owner node and how many
+    std::size_t len = 0;
+    for (std::size_t r = 0; r < nr; ++r) {
+      int *row = &rows_[4 * r];
+      if (across) {
+        const int n = row[1] - row[0] + 1;
+        if (n >= Nx)
+          row[0] = 0, row[1] = Nx;
+        else {
+          const int s0 = side == 0 ? row[0] + sh.n : row[0] - sh.n - 1;
+          row[0] = ((s0 % Nx) + Nx) % Nx;
+          row[1] = row[0] + n;    // may pass Nx: wraps
         }
+      }
+      len += 3 * (std::size_t) (row[1] - row[0]);
+    }
+    std::vector<double> &b = sbuf_[side];
+    b.assign(1 + 4 * nr + len, 0.0);
+    b[0] = (double) nr;
+    double *p = b.data() + 1 + 4 * nr;
+    for (std::size_t r = 0; r < nr; ++r) {
+      const int *row = &rows_[4 * r];
+      const int j = row[2], k = row[3];
+      double *hd = b.data() + 1 + 4 * r;
+      hd[0] = row[0];
+      hd[1] = row[1] - row[0];
+      hd[2] = d == 1 ? j - lo[1] : j;
+      hd[3] = d == 2 ? k - lo[2] : k;
+      const double *src = u_.data() + at(0, j, k);
+      const int n = row[1] - row[0];
+      if (!across) {
+        p = std::copy(src + 3 * row[0], src + 3 * row[1], p);
+        continue;
+      }
+      // the halo nodes whose taps reach these owner nodes: the row's extent again
+      const int s0 = row[0];
+      const int i0 = n == Nx ? 0 : (side == 0 ? s0 - sh.n : s0 + sh.n + 1);
+      for (int t = 0; t < (n == Nx ? Nx : n - 1); ++t) {
+        const int i = ((i0 + t) % Nx + Nx) % Nx;
+        const ImageTap tp = image_tap(i, side, sh, Nx);
+        const int ea = ((tp.a - s0) % Nx + Nx) % Nx, eb = ((tp.b - s0) % Nx + Nx) % Nx;
+        for (int c = 0; c < 3; ++c) {
+          p[3 * ea + c] += tp.wa * src[3 * i + c];
+          p[3 * eb + c] += (1.0 - tp.wa) * src[3 * i + c];
+        }
+      }
+      p += 3 * n;
+    }
     ex.recv(fc.peer[side], side == 0 ? up : down, rbuf_[side].data(), rbuf_[side].size());
   }
   for (int side = 0; side < 2; ++side)
     ex.send(fc.peer[side], side == 0 ? down : up, sbuf_[side].data(), sbuf_[side].size());
   ex.wait();
   for (int side = 0; side < 2; ++side) {
-    int lo[3], hi[3], blo[3], bhi[3];
-    if (!get_header(rbuf_[side].data(), blo, bhi)) continue;
+    int lo[3], hi[3];
     box_ranges(d, lo, hi, side, false);
-    blo[d] += lo[d];
-    bhi[d] += lo[d];
-    const double *b = rbuf_[side].data() + 6;
-    const int len = 3 * (bhi[0] - blo[0]);
-    for (int k = blo[2]; k < bhi[2]; ++k)
-      for (int j = blo[1]; j < bhi[1]; ++j, b += len) {
-        double *dst = u_.data() + at(blo[0], j, k);
-        for (int m = 0; m < len; ++m) dst[m] += b[m];
+    const double *h = rbuf_[side].data();
+    const std::size_t nr = (std::size_t) h[0];
+    const double *b = h + 1 + 4 * nr;
+    for (std::size_t r = 0; r < nr; ++r) {
+      const int s0 = (int) h[1 + 4 * r], n = (int) h[2 + 4 * r];
+      const int j = (int) h[3 + 4 * r] + (d == 1 ? lo[1] : 0), k = (int) h[4 + 4 * r] + (d == 2 ? lo[2] : 0);
+      double *dst = u_.data() + at(0, j, k);
+      const int n1 = std::min(n, Nx - s0);    // up to the row's end, then from its start
+      for (int m = 0; m < 3 * n1; ++m) dst[3 * s0 + m] += b[m];
+      for (int m = 3 * n1; m < 3 * n; ++m) dst[m - 3 * n1] += b[m];
+      b += 3 * n;
+      const int tlo[3] = {s0, j, k}, thi[3] = {s0 + n1, j + 1, k + 1};
+      touch(tlo, thi);
+      if (n > n1) {
+        const int wlo[3] = {0, j, k}, whi[3] = {n - n1, j + 1, k + 1};
+        touch(wlo, whi);
       }
-    touch(blo, bhi);
+    }
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include "bloodlb_grid.h"
 #include "coupling.h"
+#include "force_chunks.h"
 
 #include <mpi.h>
 #include <vector>
@@ -56,6 +57,10 @@ class HaloField {
   // Rows of owned nodes that may be non-zero after reduce, as (i0, i1, j, k) runs appended to
   // `runs` (global x i0 <= i < i1, local j and k); runs may overlap.
   void owned_runs(std::vector<int> &runs) const;
+  // After reduce: the owned nodes' force times `scale` as the sweep's chunks (out: this rank's
+  // block, Lattice::n()), only where it is non-zero. Zeroes the owned nodes as it reads them:
+  // only clear() may follow.
+  void owned_chunks(ChunkedForce &out, double scale);
 
   // Stencil of a point at node coordinates s (s[0] global, wrapped into [-1/2, Nx-1/2); s[1],
   // s[2] local); false if it reaches beyond the halo (NaN included).
@@ -78,6 +83,10 @@ class HaloField {
   AlignedVector u_;
   std::vector<double> sbuf_[2], rbuf_[2];
   std::vector<std::vector<double>> xsend_, xrecv_;
+  std::vector<int> runs_, hull_, rows_;
+  // the rows of region [lo, hi) that what spread and reduce wrote reaches, as (x0, x1, j, k):
+  // per row the x extent of all of them (clipped to the region), each row once
+  void row_hulls(const int lo[3], const int hi[3], std::vector<int> &rows);
 
   int blo_[3], bhi_[3];    // bounding box of what spread and reduce wrote (empty: blo_ >= bhi_)
   std::vector<int> boxes_;    // the boxes themselves, 6 values each (lo, hi)
@@ -85,6 +94,7 @@ class HaloField {
   // the boxes to visit: boxes_, or only the bounding box where it has fewer nodes
   bool use_bounding_box() const;
   bool all_dirty_ = false;
+  bool owned_zero_ = false;    // owned_chunks() has zeroed the owned nodes: clear() skips them
   void touch(const int lo[3], const int hi[3]);
   bool clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const;
 

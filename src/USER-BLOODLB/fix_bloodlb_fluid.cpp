@@ -609,31 +609,9 @@ void FixBloodlbFluid::apply_force_field()
 {
   ffield_->reduce(field_tilt_ / dx_);
   const auto &lat = grid_->lattice();
-  const int x0 = grid_->decomposition().lo(0);
-  const double conv = lu_.force_density_to_lattice(1.0 / (dx_ * dx_ * dx_));
   if (nodeforce_.n(0) != lat.nx() || nodeforce_.n(1) != lat.ny() || nodeforce_.n(2) != lat.nz())
     nodeforce_.reset(lat.nx(), lat.ny(), lat.nz());
-  nodeforce_.clear();
-  runs_.clear();
-  ffield_->owned_runs(runs_);
-  // the runs are where force may be (whole halo layers the reduce added to, say): only nodes
-  // that hold some get a chunk. One pass over the field (its lines are not in cache after a
-  // sweep), the nodes found kept for the second.
-  const double *src = ffield_->data();
-  found_.clear();
-  for (std::size_t r = 0; r < runs_.size(); r += 4) {
-    const int *run = &runs_[r];
-    const double *node = src + ffield_->at(run[0], run[2], run[3]);
-    for (int i = run[0]; i < run[1]; ++i, node += 3) {
-      if (node[0] == 0.0 && node[1] == 0.0 && node[2] == 0.0) continue;
-      nodeforce_.mark(i - x0, i - x0 + 1, run[2], run[3]);
-      found_.insert(found_.end(), {(double) (i - x0), (double) run[2], (double) run[3], node[0] * conv,
-                                   node[1] * conv, node[2] * conv});
-    }
-  }
-  nodeforce_.commit();
-  for (std::size_t n = 0; n < found_.size(); n += 6)
-    nodeforce_.set((int) found_[n], (int) found_[n + 1], (int) found_[n + 2], &found_[n + 3]);
+  ffield_->owned_chunks(nodeforce_, lu_.force_density_to_lattice(1.0 / (dx_ * dx_ * dx_)));
   // no spread force on this rank's nodes: the sweep has no per-node force at all
   forcing_.chunks = nodeforce_.view();
 }

@@ -145,8 +145,6 @@ class FixBloodlbFluid : public Fix {
   // the same, reduced over ranks and images, as the sweep's force density (lattice units), held
   // only in the x chunks the spread forces reached
   bloodlb::ChunkedForce nodeforce_;
-  std::vector<int> runs_;    // owned rows the reduced field may hold force in (i0, i1, j, k)
-  std::vector<double> found_;    // the nodes that hold force: i, j, k, force (lattice units)
   void apply_force_field();
   double node_force(int d, int i, int j, int k) const;    // uniform + per-node, lattice units
   void report_bad_node();    // ends the run with an error

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -163,6 +164,75 @@ TEST(ForceChunks, BuilderKeepsClearsAndRejects)
   cf.commit();
   EXPECT_EQ(cf.chunks(), 1u);
   EXPECT_EQ(cf.get(1, 3, 1, 2), 0.0);
+}
+
+TEST(ForceChunks, BuildFromFieldEqualsMarkAndSet)
+{
+  // build() from a spread field (three components per node, rows padded, x offset as a halo
+  // field's owned block) must give the chunks and values that marking and setting each node
+  // with a non-zero force gives: the same mask, row starts and values, bit for bit; it zeroes
+  // the runs' nodes and nothing else.
+  for (int nx : {13, 16, 600}) {
+    const int ny = 5, nz = 4, xshift = 37, pad = 6;
+    const std::ptrdiff_t sy = nx + 2 * pad, sz = sy * (ny + 2);
+    std::vector<double> field(3 * (std::size_t) sz * (nz + 2), 0.0);
+    double *origin = field.data() + 3 * (pad + sy + sz);    // node (0,0,0); halo rows around
+    auto at = [&](int i, int j, int k) { return origin + 3 * (i + j * sy + k * sz); };
+    std::mt19937 gen(11 + nx);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    std::vector<int> runs;
+    for (int n = 0; n < 40; ++n) {
+      const int i = (int) (gen() % nx), j = (int) (gen() % ny), k = (int) (gen() % nz), len = 1 + (int) (gen() % 5);
+      runs.insert(runs.end(), {i + xshift, i + len + xshift, j, k});    // may run past the row's end
+      for (int a = i; a < std::min(i + len, nx); ++a)
+        if (gen() % 3)    // some nodes of a run stay zero
+          for (int c = 0; c < 3; ++c) at(a, j, k)[c] = gen() % 4 ? U(gen) : 0.0;
+    }
+    runs.insert(runs.end(), {runs[0], runs[1], runs[2], runs[3]});    // an overlap
+    at(runs[4] - xshift, runs[6], runs[7])[1] = -0.0;                 // a zero of either sign
+    at(0, ny - 1, nz - 1)[2] = 5.0;    // outside every run: not read, not zeroed
+    const std::vector<double> before = field;
+    const double scale = 0.37;
+    ChunkedForce ref, got;
+    ref.reset(nx, ny, nz);
+    got.reset(nx, ny, nz);
+    got.mark(0, 1, 0, 0);    // a previous step's chunks are dropped
+    got.commit();
+    auto nonzero = [&](const double *v) { return v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0; };
+    for (std::size_t r = 0; r < runs.size(); r += 4)
+      for (int i = runs[r] - xshift; i < std::min(runs[r + 1] - xshift, nx); ++i)
+        if (nonzero(at(i, runs[r + 2], runs[r + 3]))) ref.mark(i, i + 1, runs[r + 2], runs[r + 3]);
+    ref.commit();
+    for (std::size_t r = 0; r < runs.size(); r += 4)
+      for (int i = runs[r] - xshift; i < std::min(runs[r + 1] - xshift, nx); ++i) {
+        const double *v = at(i, runs[r + 2], runs[r + 3]);
+        const double f[3] = {v[0] * scale, v[1] * scale, v[2] * scale};
+        if (nonzero(v)) ref.set(i, runs[r + 2], runs[r + 3], f);
+      }
+    got.build(origin, sy, sz, runs, xshift, scale);
+    ASSERT_EQ(got.chunks(), ref.chunks()) << "nx=" << nx;
+    ASSERT_GT(got.chunks(), 0u);
+    const ForceChunks a = got.view(), b = ref.view();
+    ASSERT_EQ(a.words, b.words);
+    for (std::size_t w = 0; w < (std::size_t) ny * nz * a.words; ++w) ASSERT_EQ(a.mask[w], b.mask[w]) << "word " << w;
+    for (std::size_t r = 0; r <= (std::size_t) ny * nz; ++r) ASSERT_EQ(a.start[r], b.start[r]) << "row " << r;
+    const std::size_t nv = 3 * (std::size_t) Lattice::chunk_width() * got.chunks();
+    for (std::size_t v = 0; v < nv; ++v)
+      ASSERT_EQ(std::memcmp(&a.value[v], &b.value[v], sizeof(double)), 0) << "value " << v;
+    for (std::size_t n = 0; n < field.size(); ++n) {
+      const std::ptrdiff_t node = (std::ptrdiff_t) n / 3 - (origin - field.data()) / 3;
+      const int k = (int) std::floor((double) node / sz), j = (int) std::floor((double) (node - k * sz) / sy),
+                i = (int) (node - k * sz - j * sy);
+      bool in_run = false;
+      for (std::size_t r = 0; r < runs.size(); r += 4)
+        in_run = in_run || (runs[r + 2] == j && runs[r + 3] == k && i >= runs[r] - xshift &&
+                            i < std::min(runs[r + 1] - xshift, nx) && i >= 0);
+      if (in_run)
+        ASSERT_EQ(field[n], 0.0) << "node " << i << "," << j << "," << k << " of a run not zeroed";
+      else
+        ASSERT_EQ(std::memcmp(&field[n], &before[n], sizeof(double)), 0) << "entry " << n << " outside the runs changed";
+    }
+  }
 }
 
 TEST(ForceChunks, InterleavedVelocityOutputEqualsScalarStores)

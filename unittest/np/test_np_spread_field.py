@@ -2,7 +2,8 @@
 spread with the stencil's weights, on 1 rank and on the processor grids 2x1x1 (an x split at a
 node that is not a multiple of 8), 1x2x1 and 1x1x2, with stencils reaching across the rank splits,
 the periodic x and z ends and the sheared y boundary (a tilted box: a stencil node beyond y is the
-image row shifted by the tilt, its force shared by the two owner nodes that image lies between).
+image row shifted by the tilt, its force shared by the two owner nodes that image lies between;
+also where those owner nodes run past the x end).
 
 One step from a fluid at rest (density 1, lattice units dx = dt = 1): the collision adds each
 node's force F to its momentum, so the velocity written after the step is F/2 at every node. The
@@ -27,6 +28,10 @@ for n, (d, v) in enumerate(near):
     pos[n + len(near), (d + 1) % 3] = [0.1, 0.2, 0.4][d]
 pos[-1] = [0.05, 0.1, 0.15]
 pos[:, 0] += TILT * pos[:, 1] / NY    # inside the tilted cell
+# stencils reaching across the sheared boundary whose image nodes run past the x end (the
+# reduce sends the owner nodes of a halo row's extent, which then wrap): below at x node 16.3
+# (images x + 3.4), above at 2.3 (images x - 3.4)
+pos = np.vstack([pos, [16.8 + TILT * 0.2 / NY, 0.2, 4.3], [NX + 2.8, NY - 0.2, 6.7]])
 N = len(pos)
 force = rng.uniform(-1e-4, 1e-4, size=(N, 3))
 with open(f"{a.workdir}/atoms.data", "w") as f:

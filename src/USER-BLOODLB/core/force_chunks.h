@@ -6,6 +6,7 @@
 
 #include "lattice.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -24,6 +25,15 @@ class ChunkedForce {
   // Lays out the marked chunks, all zero; then set() may write any node of a marked run.
   void commit();
   void set(int i, int j, int k, const double f[3]);
+  // The whole build (clear, mark, commit, set) from a three-component field where node (i,j,k)
+  // is at origin[3 * (i + j * sy + k * sz) + c]: the nodes of the runs (i0, i1, j, k), i offset
+  // by -xshift, that hold a non-zero force get it times `scale`, and only their chunks are
+  // made: the same chunks and values as marking and setting each such node. The runs' nodes
+  // are zeroed as they are read (the caller's clear of them then costs nothing: the lines are
+  // here now, and would be in memory only after the sweep). One pass over the runs' field
+  // lines, prefetched ahead, and one over the nodes found; runs may overlap.
+  void build(double *origin, std::ptrdiff_t sy, std::ptrdiff_t sz, const std::vector<int> &runs, int xshift,
+             double scale);
   // the force at a node (0 outside the chunks), after commit()
   double get(int d, int i, int j, int k) const;
   bool empty() const { return chunks_ == 0; }
@@ -38,6 +48,13 @@ class ChunkedForce {
   std::vector<std::size_t> start_;
   std::vector<double> value_;
   std::vector<std::size_t> dirty_;    // rows marked since the last clear
+  std::vector<unsigned char> row_dirty_;    // per row: in dirty_
+  struct Found {
+    std::uint32_t row;
+    int i;
+    double f[3];
+  };
+  std::vector<Found> found_;    // build(): the nodes holding force, scaled
   std::size_t chunks_ = 0;
   bool committed_ = false;
   const double *slot(int i, int j, int k) const;    // x component of a node in a chunk, or nullptr
