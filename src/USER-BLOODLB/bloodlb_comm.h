@@ -25,6 +25,9 @@ enum CommTag : int {
   TAG_FIELD_REDUCE_DOWN = 321,     // + 2*dim
   TAG_FIELD_X_GATHER = 340,        // halo-field rows: each x rank's segment to the others
   TAG_FIELD_X_REDUCE = 341,        // and back to their owners
+  TAG_FIELD_NEED_UP = 360,         // halo-field fill of the needed nodes only: the rows asked for, + 2*dim
+  TAG_FIELD_NEED_DOWN = 361,       // + 2*dim
+  TAG_FIELD_X_NEED = 380,          // the parts of rows asked of another x rank
 };
 
 inline int face_tag(int base, int dim) { return base + 2 * dim; }

@@ -146,13 +146,32 @@ void HaloField::owned_chunks(ChunkedForce &out, double scale)
 void HaloField::row_hulls(const int lo[3], const int hi[3], std::vector<int> &rows)
 {
   rows.clear();
-  if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2] || blo_[0] >= bhi_[0]) return;
+  if (blo_[0] >= bhi_[0]) return;
+  if (use_bounding_box()) {
+    int bb[6];
+    for (int d = 0; d < 3; ++d) {
+      bb[d] = blo_[d];
+      bb[3 + d] = bhi_[d];
+    }
+    hulls(lo, hi, bb, 1, rows);
+  } else
+    hulls(lo, hi, boxes_.data(), boxes_.size() / 6, rows);
+}
+
+void HaloField::need_hulls(const int lo[3], const int hi[3], std::vector<int> &rows)
+{
+  rows.clear();
+  hulls(lo, hi, need_.data(), need_.size() / 6, rows);
+}
+
+void HaloField::hulls(const int lo[3], const int hi[3], const int *boxes, std::size_t nb, std::vector<int> &rows)
+{
+  rows.clear();
+  if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2] || nb == 0) return;
   const int ny = hi[1] - lo[1];
   hull_.assign(2 * (std::size_t) ny * (hi[2] - lo[2]), 0);    // x0, x1 per row; empty: x0 >= x1
-  const bool bb = use_bounding_box();
-  const std::size_t nb = bb ? 1 : boxes_.size() / 6;
   for (std::size_t b = 0; b < nb; ++b) {
-    const int *bl = bb ? blo_ : &boxes_[6 * b], *bh = bb ? bhi_ : &boxes_[6 * b + 3];
+    const int *bl = boxes + 6 * b, *bh = boxes + 6 * b + 3;
     int l[3], h[3];
     for (int d = 0; d < 3; ++d) {
       l[d] = std::max(bl[d], lo[d]);
@@ -521,6 +540,256 @@ void HaloField::x_wrap_reduce()
   const int bot[3] = {0, blo_[1], blo_[2]}, bot_hi[3] = {H, bhi_[1], bhi_[2]};
   if (below) touch(top, top_hi);
   if (above) touch(bot, bot_hi);
+}
+
+void HaloField::need_box(const int lo[3], const int hi[3])
+{
+  if (lo[0] >= hi[0] || lo[1] >= hi[1] || lo[2] >= hi[2]) return;
+  need_.insert(need_.end(), {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]});
+}
+
+void HaloField::need(const coupling::AxisStencil &st)
+{
+  const int hi[3] = {st.lo[0] + st.n, st.lo[1] + st.n, st.lo[2] + st.n};
+  need_box(st.lo, hi);
+}
+
+namespace {
+// An owner range of a halo row across the sheared boundary: the first owner node its image
+// taps reach (wrapped) and how many; the whole row when that is all of them.
+void owner_range(int x0, int x1, int halo_side, const LeShift &sh, int Nx, int &s0, int &n)
+{
+  n = x1 - x0 + 1;
+  if (n >= Nx) {
+    s0 = 0;
+    n = Nx;
+    return;
+  }
+  const int a = halo_side == 0 ? x0 + sh.n : x0 - sh.n - 1;
+  s0 = ((a % Nx) + Nx) % Nx;
+}
+// rows as a message: a count, then (x0, x1, j, k) each
+void put_rows(std::vector<double> &b, const std::vector<int> &rows)
+{
+  b.resize(1 + rows.size());
+  b[0] = (double) (rows.size() / 4);
+  for (std::size_t m = 0; m < rows.size(); ++m) b[1 + m] = rows[m];
+}
+}    // namespace
+
+// What my halo rows on each side along d need is asked of the neighbour there; what it asks of
+// me is where my interior layers must be sent, and is needed here in turn (the earlier stages
+// fill it).
+void HaloField::ask_face(int d, double offset)
+{
+  const int Nx = n_[0];
+  const Faces fc = faces(dec_, d);
+  const LeShift sh = le_shift(offset, Nx);
+  const int up = face_tag(TAG_FIELD_NEED_UP, d), down = face_tag(TAG_FIELD_NEED_DOWN, d);
+  NeighbourExchange ex(comm_);
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3];
+    box_ranges(d, lo, hi, side, true);
+    need_hulls(lo, hi, mine_[d][side]);
+    // in the neighbour's frame: layers along d counted from the first
+    std::vector<int> rel = mine_[d][side];
+    for (std::size_t r = 0; r < rel.size(); r += 4) rel[r + 1 + d] -= lo[d];
+    put_rows(sbuf_[side], rel);
+    rbuf_[side].resize(1 + 4 * (std::size_t) (hi[1] - lo[1]) * (hi[2] - lo[2]));
+    ex.recv(fc.peer[side], side == 0 ? up : down, rbuf_[side].data(), rbuf_[side].size());
+  }
+  for (int side = 0; side < 2; ++side)
+    ex.send(fc.peer[side], side == 0 ? down : up, sbuf_[side].data(), sbuf_[side].size());
+  ex.wait();
+  for (int side = 0; side < 2; ++side) {
+    int lo[3], hi[3];
+    box_ranges(d, lo, hi, side, false);
+    const double *h = rbuf_[side].data();
+    const std::size_t nr = (std::size_t) h[0];
+    std::vector<int> &asked = asked_[d][side];
+    asked.resize(4 * nr);
+    for (std::size_t r = 0; r < nr; ++r) {
+      int *row = &asked[4 * r];
+      for (int m = 0; m < 4; ++m) row[m] = (int) h[1 + 4 * r + m];
+      row[1 + d] += lo[d];
+      if (fc.across[side]) {    // the asking halo row is on the neighbour's other side
+        int s0, n;
+        owner_range(row[0], row[1], 1 - side, sh, Nx, s0, n);
+        row[0] = s0;
+        row[1] = s0 + n;
+      }
+      const int wlo[3] = {row[0], row[2], row[3]}, whi[3] = {std::min(row[1], Nx), row[2] + 1, row[3] + 1};
+      need_box(wlo, whi);
+      if (row[1] > Nx) {
+        const int plo[3] = {0, row[2], row[3]}, phi[3] = {row[1] - Nx, row[2] + 1, row[3] + 1};
+        need_box(plo, phi);
+      }
+    }
+  }
+}
+
+void HaloField::face_needed(int d, double offset, double jump)
+{
+  const int Nx = n_[0];
+  const Faces fc = faces(dec_, d);
+  const LeShift sh = le_shift(offset, Nx);
+  const int up = face_tag(TAG_FIELD_FILL_UP, d), down = face_tag(TAG_FIELD_FILL_DOWN, d);
+  NeighbourExchange ex(comm_);
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<int> &asked = asked_[d][side];
+    std::size_t len = 0;
+    for (std::size_t r = 0; r < asked.size(); r += 4) len += 3 * (std::size_t) (asked[r + 1] - asked[r]);
+    std::vector<double> &b = sbuf_[side];
+    b.resize(len);
+    double *p = b.data();
+    for (std::size_t r = 0; r < asked.size(); r += 4) {
+      const double *row = u_.data() + at(0, asked[r + 2], asked[r + 3]);
+      const int x0 = asked[r], x1 = asked[r + 1], n1 = std::min(x1, Nx);
+      p = std::copy(row + 3 * x0, row + 3 * n1, p);
+      p = std::copy(row, row + 3 * (x1 - n1), p);    // the part past the x end
+    }
+    const std::vector<int> &mine = mine_[d][side];
+    len = 0;
+    for (std::size_t r = 0; r < mine.size(); r += 4) {
+      int n = mine[r + 1] - mine[r], s0;
+      if (fc.across[side]) owner_range(mine[r], mine[r + 1], side, sh, Nx, s0, n);
+      len += 3 * (std::size_t) n;
+    }
+    rbuf_[side].resize(len);
+    ex.recv(fc.peer[side], side == 0 ? up : down, rbuf_[side].data(), len);
+  }
+  for (int side = 0; side < 2; ++side) ex.send(fc.peer[side], side == 0 ? down : up, sbuf_[side].data(), sbuf_[side].size());
+  ex.wait();
+  for (int side = 0; side < 2; ++side) {
+    const double du = side == 0 ? -jump : jump;    // below the image slides with -U, above +U
+    const double *b = rbuf_[side].data();
+    const std::vector<int> &mine = mine_[d][side];
+    for (std::size_t r = 0; r < mine.size(); r += 4) {
+      const int x0 = mine[r], x1 = mine[r + 1];
+      double *row = u_.data() + at(0, mine[r + 2], mine[r + 3]);
+      if (!fc.across[side]) {
+        std::copy(b, b + 3 * (x1 - x0), row + 3 * x0);
+        b += 3 * (x1 - x0);
+        continue;
+      }
+      int s0, n;
+      owner_range(x0, x1, side, sh, Nx, s0, n);
+      for (int i = x0; i < x1; ++i) {
+        const ImageTap tp = image_tap(i, side, sh, Nx);
+        const int ea = ((tp.a - s0) % Nx + Nx) % Nx, eb = ((tp.b - s0) % Nx + Nx) % Nx;
+        for (int c = 0; c < 3; ++c) {
+          double v = tp.wa * b[3 * ea + c] + (1.0 - tp.wa) * b[3 * eb + c];
+          if (c == 0) v += du;
+          row[3 * i + c] = v;
+        }
+      }
+      b += 3 * n;
+    }
+  }
+}
+
+// The parts of my interior rows that lie in another x rank's segment are asked of it.
+void HaloField::ask_x()
+{
+  const int P0 = dec_.P[0];
+  if (P0 == 1) return;
+  const int ny = n_[1], nz = n_[2];
+  xmine_.resize(P0);
+  xasked_.resize(P0);
+  xsend_.resize(P0);
+  xrecv_.resize(P0);
+  NeighbourExchange ex(comm_);
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int peer = dec_.rank_of(q, dec_.loc[1], dec_.loc[2]);
+    const int seg_lo[3] = {dec_.cut[0][q], 0, 0}, seg_hi[3] = {dec_.cut[0][q + 1], ny, nz};
+    need_hulls(seg_lo, seg_hi, xmine_[q]);
+    put_rows(xsend_[q], xmine_[q]);
+    xrecv_[q].resize(1 + 4 * (std::size_t) ny * nz);
+    ex.recv(peer, TAG_FIELD_X_NEED, xrecv_[q].data(), xrecv_[q].size());
+    ex.send(peer, TAG_FIELD_X_NEED, xsend_[q].data(), xsend_[q].size());
+  }
+  ex.wait();
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const double *h = xrecv_[q].data();
+    xasked_[q].resize(4 * (std::size_t) h[0]);
+    for (std::size_t m = 0; m < xasked_[q].size(); ++m) xasked_[q][m] = (int) h[1 + m];
+  }
+}
+
+void HaloField::x_rows_needed()
+{
+  const int P0 = dec_.P[0];
+  if (P0 == 1) return;
+  NeighbourExchange ex(comm_);
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const int peer = dec_.rank_of(q, dec_.loc[1], dec_.loc[2]);
+    const std::vector<int> &asked = xasked_[q], &mine = xmine_[q];
+    std::size_t len = 0;
+    for (std::size_t r = 0; r < asked.size(); r += 4) len += 3 * (std::size_t) (asked[r + 1] - asked[r]);
+    xsend_[q].resize(len);
+    double *p = xsend_[q].data();
+    for (std::size_t r = 0; r < asked.size(); r += 4) {
+      const double *row = u_.data() + at(asked[r], asked[r + 2], asked[r + 3]);
+      p = std::copy(row, row + 3 * (asked[r + 1] - asked[r]), p);
+    }
+    len = 0;
+    for (std::size_t r = 0; r < mine.size(); r += 4) len += 3 * (std::size_t) (mine[r + 1] - mine[r]);
+    xrecv_[q].resize(len);
+    ex.recv(peer, TAG_FIELD_X_GATHER, xrecv_[q].data(), len);
+    ex.send(peer, TAG_FIELD_X_GATHER, xsend_[q].data(), xsend_[q].size());
+  }
+  ex.wait();
+  for (int q = 0; q < P0; ++q) {
+    if (q == dec_.loc[0]) continue;
+    const std::vector<int> &mine = xmine_[q];
+    const double *b = xrecv_[q].data();
+    for (std::size_t r = 0; r < mine.size(); r += 4) {
+      const int n = 3 * (mine[r + 1] - mine[r]);
+      std::copy(b, b + n, u_.data() + at(mine[r], mine[r + 2], mine[r + 3]));
+      b += n;
+    }
+  }
+}
+
+void HaloField::fill_needed(double offset, double jump)
+{
+  const int H = H_, Nx = n_[0];
+  // the wrapped columns asked for are copies of the other x end of the same row
+  wrap_rows_.clear();
+  const std::size_t nb = need_.size() / 6;
+  for (std::size_t b = 0; b < nb; ++b) {
+    int *lo = &need_[6 * b], *hi = &need_[6 * b + 3];
+    if (lo[0] >= 0 && hi[0] <= Nx) continue;
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j) wrap_rows_.insert(wrap_rows_.end(), {j, k});
+    const int below = lo[0] < 0, above = hi[0] > Nx;
+    const int jl = lo[1], kl = lo[2], jh = hi[1], kh = hi[2];
+    lo[0] = std::max(lo[0], 0);
+    hi[0] = std::min(hi[0], Nx);    // (need_box below may move the boxes: lo, hi not used after it)
+    if (below) {
+      const int l[3] = {Nx - H, jl, kl}, h[3] = {Nx, jh, kh};
+      need_box(l, h);
+    }
+    if (above) {
+      const int l[3] = {0, jl, kl}, h[3] = {H, jh, kh};
+      need_box(l, h);
+    }
+  }
+  ask_face(2, 0.0);
+  ask_face(1, offset);
+  ask_x();
+  x_rows_needed();
+  face_needed(1, offset, jump);
+  face_needed(2, 0.0, 0.0);
+  for (std::size_t r = 0; r < wrap_rows_.size(); r += 2) {
+    double *row = u_.data() + at(0, wrap_rows_[r], wrap_rows_[r + 1]);
+    std::copy(row + 3 * (Nx - H), row + 3 * Nx, row - 3 * H);
+    std::copy(row, row + 3 * H, row + 3 * Nx);
+  }
+  need_.clear();
 }
 
 void HaloField::fill(double offset, double jump)

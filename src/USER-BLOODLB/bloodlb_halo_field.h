@@ -44,6 +44,13 @@ class HaloField {
   // and its x component jumps by -jump below and +jump above), then z, then the wrapped x
   // columns; corners and edges come out right.
   void fill(double offset, double jump);
+  // The same for only the nodes asked for with need() since the last fill_needed(): their
+  // values are fill's, bit for bit; other halo nodes keep what they held. Each rank tells its
+  // neighbours which of their rows it needs, stage by stage in the adjoint order (the wrapped
+  // columns, z, y, x), then the rows are sent as fill sends them, so the cost follows the
+  // points, not the lattice.
+  void need(const coupling::AxisStencil &st);
+  void fill_needed(double offset, double jump);
   // The exact adjoint of fill with jump = 0: every halo entry is added to the interior entries
   // it would have been filled from, with the same weights, so the total over all ranks is
   // conserved to round-off. Only the owned nodes are defined afterwards.
@@ -87,6 +94,9 @@ class HaloField {
   // the rows of region [lo, hi) that what spread and reduce wrote reaches, as (x0, x1, j, k):
   // per row the x extent of all of them (clipped to the region), each row once
   void row_hulls(const int lo[3], const int hi[3], std::vector<int> &rows);
+  // the same over the boxes of need_
+  void need_hulls(const int lo[3], const int hi[3], std::vector<int> &rows);
+  void hulls(const int lo[3], const int hi[3], const int *boxes, std::size_t nb, std::vector<int> &rows);
 
   int blo_[3], bhi_[3];    // bounding box of what spread and reduce wrote (empty: blo_ >= bhi_)
   std::vector<int> boxes_;    // the boxes themselves, 6 values each (lo, hi)
@@ -98,6 +108,17 @@ class HaloField {
   void touch(const int lo[3], const int hi[3]);
   bool clip(const int lo[3], const int hi[3], int out_lo[3], int out_hi[3]) const;
 
+  // fill_needed: the nodes asked for (boxes), the rows each stage receives (mine) and sends
+  // (asked by the neighbour on each side, or by each x rank), as (x0, x1, j, k); across the
+  // sheared boundary the sent rows are the owner ranges (x1 may pass Nx: wraps)
+  std::vector<int> need_, wrap_rows_, mine_[3][2], asked_[3][2];
+  std::vector<std::vector<int>> xmine_, xasked_;
+  std::vector<double> qbuf_[2];
+  void need_box(const int lo[3], const int hi[3]);
+  void ask_face(int d, double offset);
+  void ask_x();
+  void face_needed(int d, double offset, double jump);
+  void x_rows_needed();
   void x_rows();
   void x_rows_reduce();
   void face(int d, double offset, double jump);
@@ -105,6 +126,16 @@ class HaloField {
   void x_wrap();
   void x_wrap_reduce();
   void box_ranges(int d, int lo[3], int hi[3], int side, bool halo) const;
+};
+
+// A coupled fix that reads the velocity field only at the stencils of its points: before each
+// refresh the fluid asks it for them (need_points, which calls field.need for each point of
+// the fluid `fluid`, a fix bloodlb/fluid, and ignores other fluids), then fills only those halo
+// nodes.
+class FieldPoints {
+ public:
+  virtual ~FieldPoints() = default;
+  virtual void need_points(const void *fluid, HaloField &field) = 0;
 };
 
 }    // namespace bloodlb

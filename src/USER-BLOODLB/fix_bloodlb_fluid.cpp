@@ -503,8 +503,9 @@ void FixBloodlbFluid::lb_step()
    velocity field for coupled particles
 ------------------------------------------------------------------------- */
 
-void FixBloodlbFluid::request_velocity_field(int halo, const char *who)
+void FixBloodlbFluid::request_velocity_field(int halo, const char *who, bool points)
 {
+  if (!points) whole_field_ = true;
   // from the global cuts, which every rank holds: the same verdict on all ranks
   const auto &dec = grid_->decomposition();
   if (N_[0] < halo)
@@ -584,7 +585,15 @@ void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
           lat.velocity_from_moments(id, F, uscale, u + ufield_->at(dec.lo(0) + i, j, k));
         }
   }
-  ufield_->fill(tilt / dx_, U * uscale);
+  if (whole_field_ || !from_sweep)
+    ufield_->fill(tilt / dx_, U * uscale);
+  else {
+    // after a step: only the halo nodes the coupled points' stencils reach (the points do not
+    // move between here and their next use, in the next step's initial_integrate)
+    for (int k = 0; k < modify->nfix; ++k)
+      if (auto *p = dynamic_cast<bloodlb::FieldPoints *>(modify->fix[k])) p->need_points(this, *ufield_);
+    ufield_->fill_needed(tilt / dx_, U * uscale);
+  }
   field_tilt_ = tilt;
   if (force_field_ && (!ffield_ || ffield_->halo() != field_halo_))
     ffield_ = std::make_unique<bloodlb::HaloField>(world, dec, field_halo_);

@@ -51,7 +51,9 @@ class FixBloodlbFluid : public Fix {
   // velocity field with `halo` layers beyond its sub-domain (the most any coupled fix asked
   // for), refreshed after every step, on any processor grid (error if a rank has fewer nodes
   // than halo layers along some direction).
-  void request_velocity_field(int halo, const char *who);
+  // `points`: the fix reads the field only at its points' stencils (bloodlb::FieldPoints), and
+  // when every fix that asked is such, the halo is filled only where they need it.
+  void request_velocity_field(int halo, const char *who, bool points = false);
   // Two-way coupling: a coupled fix asks (in its init, after request_velocity_field) to push
   // the fluid, then spreads point forces (force units) into force_field() during the step
   // (before end_of_step). They are summed over ranks and images and act on the fluid in this
@@ -141,6 +143,7 @@ class FixBloodlbFluid : public Fix {
   bloodlb::VelocityOut vout_;
   double field_tilt_ = 0.0;          // tilt the velocity field (and so the spreading) refers to
   bool force_field_ = false;
+  bool whole_field_ = false;    // a fix reads the velocity field anywhere: fill the whole halo
   std::unique_ptr<bloodlb::HaloField> ffield_;    // spread point forces (force units)
   // the same, reduced over ranks and images, as the sweep's force density (lattice units), held
   // only in the x chunks the spread forces reached

@@ -148,7 +148,7 @@ void FixBloodlbNP::init()
   }
   // halo for the stencil of atoms up to half the skin beyond their sub-domain between
   // re-neighbourings
-  fluid_->request_velocity_field(bloodlb::coupling::kernel_halo(kernel_), "Fix bloodlb/np");
+  fluid_->request_velocity_field(bloodlb::coupling::kernel_halo(kernel_), "Fix bloodlb/np", true);
   const double dx = fluid_->units().dx;
   if (two_way_) {
     fluid_->request_force_field("Fix bloodlb/np");
@@ -196,6 +196,20 @@ double FixBloodlbNP::mobility(int i) const
 {
   const double a = radius_ > 0.0 ? radius_ : atom->radius[i];
   return bare_mobility(6.0 * M_PI * fluid_->viscosity() * a);
+}
+
+void FixBloodlbNP::need_points(const void *fluid, bloodlb::HaloField &field)
+{
+  if (fluid != fluid_) return;
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    double s[3];
+    fluid_->node_coords(x[i], s);
+    bloodlb::coupling::AxisStencil st;
+    if (field.stencil(kernel_, s, st)) field.need(st);    // (outside: initial_integrate stops the run)
+  }
 }
 
 void FixBloodlbNP::initial_integrate(int /*vflag*/)

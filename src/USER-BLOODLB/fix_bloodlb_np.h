@@ -14,18 +14,21 @@ FixStyle(bloodlb/np,FixBloodlbNP);
 
 #include "fix.h"
 
+#include "bloodlb_halo_field.h"
 #include "coupling.h"
 
 #include <string>
 
 namespace LAMMPS_NS {
 
-class FixBloodlbNP : public Fix {
+class FixBloodlbNP : public Fix, public bloodlb::FieldPoints {
  public:
   FixBloodlbNP(class LAMMPS *, int, char **);
   int setmask() override;
   void init() override;
   void initial_integrate(int) override;
+  // the stencils of this fix's atoms, where they will read the fluid velocity next
+  void need_points(const void *fluid, bloodlb::HaloField &field) override;
 
   // g of 1/zeta_eff = 1/zeta + 1/(g eta dx) in use (two-way), for output and tests
   double friction_g() const { return g_used_; }
