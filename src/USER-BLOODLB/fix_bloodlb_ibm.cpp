@@ -188,17 +188,30 @@ void FixBloodlbIBM::check_vertices(double **f)
     stencil_.resize(nlocal);
     u_.resize(3 * (std::size_t) nlocal);
   }
+  // The stencils first, then the interpolations, each vertex's field lines asked for AHEAD
+  // vertices before they are read (the sweep has evicted them), so that misses overlap.
+  constexpr int AHEAD = 8;
+  if (inside_.size() < (std::size_t) nlocal) inside_.resize(nlocal);
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    int kind = NONE;
-    double *u = &u_[3 * (std::size_t) i], s[3];
-    bloodlb::coupling::AxisStencil &st = stencil_[i];
+    double s[3];
     fluid_->node_coords(x[i], s);
+    inside_[i] = ufield.stencil(kernel_, s, stencil_[i]);
+  }
+  for (int i = 0; i < AHEAD && i < nlocal; ++i)
+    if ((mask[i] & groupbit) && inside_[i]) ufield.prefetch(stencil_[i], false);
+  for (int i = 0; i < nlocal; ++i) {
+    if (i + AHEAD < nlocal && (mask[i + AHEAD] & groupbit) && inside_[i + AHEAD])
+      ufield.prefetch(stencil_[i + AHEAD], false);
+    if (!(mask[i] & groupbit)) continue;
+    int kind = NONE;
+    double *u = &u_[3 * (std::size_t) i];
+    const bloodlb::coupling::AxisStencil &st = stencil_[i];
     if (!finite3(x[i]))
       kind = POSITION;
     else if (!finite3(f[i]))
       kind = FORCE;
-    else if (!ufield.stencil(kernel_, s, st))
+    else if (!inside_[i])
       kind = OUTSIDE;
     else {
       ufield.interpolate(st, u);
@@ -284,7 +297,12 @@ void FixBloodlbIBM::initial_integrate(int /*vflag*/)
   check_vertices(f);
   const double dt = update->dt;
   bloodlb::HaloField &ffield = fluid_->force_field();
-  for (int i = 0; i < atom->nlocal; ++i) {
+  constexpr int AHEAD = 8;    // the force field's lines asked for ahead, as in check_vertices
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < AHEAD && i < nlocal; ++i)
+    if (mask[i] & groupbit) ffield.prefetch(stencil_[i], true);
+  for (int i = 0; i < nlocal; ++i) {
+    if (i + AHEAD < nlocal && (mask[i + AHEAD] & groupbit)) ffield.prefetch(stencil_[i + AHEAD], true);
     if (!(mask[i] & groupbit)) continue;
     // check_vertices found every vertex inside the field and left its stencil and velocity
     const double *u = &u_[3 * (std::size_t) i];
@@ -388,6 +406,6 @@ int FixBloodlbIBM::maxsize_restart()
 double FixBloodlbIBM::memory_usage()
 {
   return (every_ > 1 ? 3.0 * atom->nmax * sizeof(double) : 0.0) +
-         stencil_.capacity() * sizeof(bloodlb::coupling::AxisStencil) +
+         stencil_.capacity() * sizeof(bloodlb::coupling::AxisStencil) + inside_.capacity() +
          (u_.capacity() + zeta_.capacity()) * sizeof(double);
 }

@@ -66,6 +66,7 @@ class FixBloodlbIBM : public Fix {
   // per local vertex, filled by check_vertices and used by the move and the spreading
   std::vector<bloodlb::coupling::AxisStencil> stencil_;
   std::vector<double> u_;    // interpolated fluid velocity, 3 per vertex
+  std::vector<unsigned char> inside_;    // stencil_ within the field (check_vertices)
 };
 
 }    // namespace LAMMPS_NS
