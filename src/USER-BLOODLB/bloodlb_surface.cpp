@@ -8,8 +8,10 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_store.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neighbor.h"
 #include "pair.h"
 #include "update.h"
@@ -33,6 +35,13 @@ BloodlbSurface::BloodlbSurface(LAMMPS *lmp, const std::string &who, const std::s
 BloodlbSurface::~BloodlbSurface()
 {
   memory->destroy(fm);
+  if (store_ && modify->nfix) modify->delete_fix(store_id_);
+}
+
+void BloodlbSurface::make_store(const std::string &fix_id)
+{
+  store_id_ = fix_id + "_BLOODLB_SURFACE";
+  store_ = dynamic_cast<FixStore *>(modify->add_fix(fmt::format("{} all STORE peratom 0 4", store_id_)));
 }
 
 bool BloodlbSurface::triangle_images(Atom *atom, Domain *domain, int i, tagint a, tagint c, int v[3])
@@ -114,6 +123,25 @@ void BloodlbSurface::build(int mgroupbit, const std::string &mgroup_id, double l
   img_build_ = -1;
 }
 
+// smallest distance between opposite faces of the box (of the prism)
+double BloodlbSurface::min_width() const
+{
+  const double *prd = domain->prd;
+  double wmin = std::min(prd[0], prd[1]);
+  if (domain->dimension == 3) wmin = std::min(wmin, prd[2]);
+  if (domain->triclinic) {
+    const double *h = domain->h;
+    wmin = std::min({h[0] * h[1] * h[2] / std::sqrt(h[1] * h[1] * h[2] * h[2] + h[5] * h[5] * h[2] * h[2] +
+                                                    (h[5] * h[3] - h[1] * h[4]) * (h[5] * h[3] - h[1] * h[4])),
+                     h[1] * h[2] / std::sqrt(h[2] * h[2] + h[3] * h[3]), h[2]});
+  }
+  return wmin;
+}
+
+namespace {
+const double COVER = 0.5774;    // > 1/sqrt(3)
+}
+
 void BloodlbSurface::check_cutoff(double cut, double search_skin)
 {
   const double skin = neighbor->skin;
@@ -123,21 +151,23 @@ void BloodlbSurface::check_cutoff(double cut, double search_skin)
   if (cut > cutghost)
     error->all(FLERR, "{}: {} = {:.6g} exceeds the ghost atom cutoff {:.6g}: use comm_modify cutoff {:.6g} or "
                       "larger", who_, what, cut, cutghost, cut);
-  // one image per membrane atom in each point's list (see near)
-  const double *prd = domain->prd;
-  double wmin = std::min(prd[0], prd[1]);
-  if (domain->dimension == 3) wmin = std::min(wmin, prd[2]);
-  if (domain->triclinic) {
-    const double *h = domain->h;    // smallest distance between opposite faces of the prism
-    wmin = std::min({h[0] * h[1] * h[2] / std::sqrt(h[1] * h[1] * h[2] * h[2] + h[5] * h[5] * h[2] * h[2] +
-                                                    (h[5] * h[3] - h[1] * h[4]) * (h[5] * h[3] - h[1] * h[4])),
-                     h[1] * h[2] / std::sqrt(h[2] * h[2] + h[3] * h[3]), h[2]});
-  }
-  // the lists of refresh() reach search_skin farther
-  const double wcut = cut + search_skin;
+  // the search sees a triangle within its reach (cutoff + search skin) through a corner within
+  // COVER lmax of that, which must be a ghost until the next re-neighbouring
+  const double rc = cut - lmax - skin, cut2 = rc + search_skin + COVER * lmax + skin;
+  if (cut2 > cutghost)
+    error->all(FLERR, "{}: {} + search skin + 0.58 lmax + skin = {:.6g} exceeds the ghost atom cutoff {:.6g}: use "
+                      "comm_modify cutoff {:.6g} or larger, or a smaller search skin", who_, cutname_, cut2, cutghost,
+               cut2);
+  // a search between two builds (points that came from another rank) reaches farther by what
+  // the skin has used up since the build: up to this much, else the lists are made afresh
+  arrival_room_ = cutghost - cut2;
+  // one image per membrane atom in each point's list (see near); listed corners stay within
+  // cutoff + lmax + 4 search skins of their point (refresh), which tells their image
+  const double wmin = min_width();
+  const double wcut = std::max(cut + search_skin, rc + lmax + 4.0 * search_skin);
   if (2.0 * wcut >= wmin)
-    error->all(FLERR, "{}: the box ({:.6g} between opposite faces) must be wider than twice {} + search skin = "
-                      "{:.6g}", who_, wmin, what, wcut);
+    error->all(FLERR, "{}: the box ({:.6g} between opposite faces) must be wider than twice {} + search skin "
+                      "(and twice {} + lmax + 4 search skin) = {:.6g}", who_, wmin, what, cutname_, wcut);
 }
 
 void BloodlbSurface::check_edges()
@@ -182,20 +212,21 @@ void BloodlbSurface::check_edges()
 
 namespace {
 const tagint BIN_EMPTY = -2, BIN_MIXED = -1;    // bone_ values other than a molecule ID
-const double COVER = 0.5774;    // > 1/sqrt(3)
 }
 
 // Local indices change only when the neighbour lists are rebuilt: then each owned or ghost
-// membrane atom gets its triangles with their corners' images closest to it (marked -1 where a
-// corner has no image on this rank: only for atoms at the edge of the ghost shell, farther than
-// the search radius from every owned point).
+// membrane atom gets a row for its triangles, with their corners' images closest to it (-1 where
+// a corner has no image on this rank: only for atoms at the edge of the ghost shell, farther than
+// the search radius from every owned point). Rows are laid out in the bin order of the first
+// bin() after the build (near() reads the rows of atoms close in space, close in memory) and
+// filled when near() first reads them (a search for a few points reads a few rows).
 void BloodlbSurface::incident_images()
 {
   const int nall = atom->nlocal + atom->nghost;
   const tagint *tag = atom->tag;
-  // rows in this step's bin order: near() reads the rows of atoms close in space, close in memory
   img_beg_.assign(nall, 0);
   img_cnt_.assign(nall, 0);
+  img_made_.assign(nall, 0);
   int total = 0;
   for (int j : bj_) {
     img_beg_[j] = total;
@@ -203,23 +234,23 @@ void BloodlbSurface::incident_images()
     total += img_cnt_[j];
   }
   img_.resize(4 * (std::size_t) total);
-  for (int j : bj_) {
-    int *im = img_.data() + 4 * (std::size_t) img_beg_[j];
-    for (int k = inc_off[tag[j]]; k < inc_off[tag[j] + 1]; ++k, im += 4) {
-      const int t = inc[k];
-      im[0] = t;
-      for (int v = 0; v < 3; ++v) {
-        const tagint tv = tri[3 * t + v];
-        const int m = tv == tag[j] ? j : atom->map(tv);
-        if (m < 0) {
-          im[0] = -1;
-          break;
-        }
-        im[1 + v] = tv == tag[j] ? j : domain->closest_image(j, m);
-      }
+  img_build_ = neighbor->ncalls;
+}
+
+void BloodlbSurface::fill_images(int j)
+{
+  const tagint *tag = atom->tag;
+  int *im = img_.data() + 4 * (std::size_t) img_beg_[j];
+  for (int k = inc_off[tag[j]]; k < inc_off[tag[j] + 1]; ++k, im += 4) {
+    const int t = inc[k];
+    im[0] = t;
+    for (int v = 0; v < 3; ++v) {
+      const tagint tv = tri[3 * t + v];
+      const int m = tv == tag[j] ? j : atom->map(tv);
+      im[1 + v] = m < 0 ? -1 : (tv == tag[j] ? j : domain->closest_image(j, m));
     }
   }
-  img_build_ = neighbor->ncalls;
+  img_made_[j] = 1;
 }
 
 // Binned afresh every step: a counting sort of the owned and ghost membrane atoms costs a few ns
@@ -284,7 +315,6 @@ void BloodlbSurface::bin(double cutoff)
   bmol_.resize(n);
   btag_.resize(n);
   bimg_.resize(2 * (std::size_t) n);
-  const bool fresh = img_build_ == neighbor->ncalls;
   bone_.assign(nbin, BIN_EMPTY);
   std::vector<int> &fill = bfill_;
   fill.assign(bstart_.begin(), bstart_.end() - 1);
@@ -295,20 +325,14 @@ void BloodlbSurface::bin(double cutoff)
     for (int d = 0; d < 3; ++d) bx_[3 * (std::size_t) k + d] = x[i][d];
     bj_[k] = i;
     btag_[k] = tag[i];
-    if (fresh) {
-      bimg_[2 * k] = img_beg_[i];
-      bimg_[2 * k + 1] = img_cnt_[i];
-    }
     const tagint m = molecule[i];
     bmol_[k] = m;
     bone_[b] = (bone_[b] == BIN_EMPTY || bone_[b] == m) ? m : BIN_MIXED;
   }
-  if (!fresh) {
-    incident_images();
-    for (int k = 0; k < n; ++k) {
-      bimg_[2 * k] = img_beg_[bj_[k]];
-      bimg_[2 * k + 1] = img_cnt_[bj_[k]];
-    }
+  if (img_build_ != neighbor->ncalls) incident_images();
+  for (int k = 0; k < n; ++k) {
+    bimg_[2 * k] = img_beg_[bj_[k]];
+    bimg_[2 * k + 1] = img_cnt_[bj_[k]];
   }
 }
 
@@ -392,7 +416,8 @@ int BloodlbSurface::near(int i, bool other_cells)
   const int *bstart = bstart_.data(), *bj = bj_.data();
   const tagint *bone = bone_.data(), *bmol = bmol_.data();
   const double *bx = bx_.data();
-  const int *bimg = bimg_.data(), *img = img_.data();
+  const int *bimg = bimg_.data();
+  const int *img = img_.data();
   const tagint *btag = btag_.data();
   int *vstamp = vstamp_.data(), *tstamp = tstamp_.data();
   const int stamp = stamp_;
@@ -400,6 +425,7 @@ int BloodlbSurface::near(int i, bool other_cells)
   double **x = atom->x;
   const double r2sq = (cutoff_ + ledge) * (cutoff_ + ledge);
   auto far = [&](int v) {
+    if (v < 0) return false;    // not on this rank: kept, as not known to be far
     const double dx = x[v][0] - xi[0], dy = x[v][1] - xi[1], dz = x[v][2] - xi[2];
     return dx * dx + dy * dy + dz * dz > r2sq;
   };
@@ -423,10 +449,11 @@ int BloodlbSurface::near(int i, bool other_cells)
             error->one(FLERR, "{}: two images of membrane atom {} are within {} + lmax = {:.6g} of atom {}: the box "
                               "is too small (or too tilted) for the cutoff", who_, tj, cutname_, rc_, tag[i]);
           vstamp[tj] = stamp;
+          if (!img_made_[bj[q]]) fill_images(bj[q]);
           const int *im = img + 4 * (std::size_t) bimg[2 * q];
           for (int e = 0; e < bimg[2 * q + 1]; ++e, im += 4) {
             const int t = im[0];
-            if (t < 0 || tstamp[t] == stamp) continue;
+            if (tstamp[t] == stamp) continue;
             tstamp[t] = stamp;
             if (far(im[1]) || far(im[2]) || far(im[3])) continue;
             hits_.push_back({t, im[1], im[2], im[3]});
@@ -444,58 +471,246 @@ int BloodlbSurface::near(int i, bool other_cells)
   return (int) cand_.size();
 }
 
-bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool other_cells)
+// How much closer than at the build any point may have come to any triangle: the relative
+// position of two atoms (their images near each other) is r = F r0 + e, F = h hbuild^-1 the
+// box's deformation since the build and e the difference of their displacements relative to it
+// (an atom at fixed box fractions has none), so |r - r0| <= ||F - I|| |r0| + 2 max |disp|, and a
+// point-triangle distance changes by at most the largest change of its corners' r. Every pair
+// that can come within the cutoff before this reaches the skin had |r0| <= R = cutoff + lmax +
+// 2 skin. The displacements are those of the owned atoms of every rank; a ghost's is its
+// owner's plus the box term.
+double BloodlbSurface::slack(double R, int groupbit) const
+{
+  const double *h = domain->h, *hb = hbuild_;
+  const bool tri = domain->triclinic;
+  auto H = [tri](const double *g, int k) { return (k < 3 || tri) ? g[k] : 0.0; };
+  // F - I = (H - Hb) Hb^-1, H upper triangular [[h0 h5 h4] [0 h1 h3] [0 0 h2]]
+  const double i00 = 1.0 / hb[0], i11 = 1.0 / hb[1], i22 = 1.0 / hb[2];
+  const double i01 = -H(hb, 5) * i00 * i11, i12 = -H(hb, 3) * i11 * i22;
+  const double i02 = (H(hb, 5) * H(hb, 3) - hb[1] * H(hb, 4)) * i00 * i11 * i22;
+  double d[6];
+  for (int k = 0; k < 6; ++k) d[k] = H(h, k) - H(hb, k);
+  const double m[6] = {d[0] * i00, d[0] * i01 + d[5] * i11, d[0] * i02 + d[5] * i12 + d[4] * i22,
+                       d[1] * i11, d[1] * i12 + d[3] * i22, d[2] * i22};
+  double f2 = 0.0;
+  for (double v : m) f2 += v * v;
+
+  double **x = atom->x, **st = store_->astore;
+  const int *mask = atom->mask;
+  const int track = mgroupbit_ | groupbit;
+  double mine = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & track)) continue;
+    double xa[3];
+    domain->lamda2x(st[i], xa);
+    const double dx = x[i][0] - xa[0], dy = x[i][1] - xa[1], dz = x[i][2] - xa[2];
+    double r2 = dx * dx + dy * dy + dz * dz;
+    if (!(r2 <= 1e300)) r2 = 1e300;    // NaN: made afresh (and checked there)
+    mine = std::max(mine, r2);
+  }
+  double all = 0.0;
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (!(f2 <= 1e300)) return 1e300;
+  return std::sqrt(f2) * R + 2.0 * std::sqrt(all);
+}
+
+// the reference of the displacements: each owned tracked atom's box fractions now; its list is
+// this rank's
+void BloodlbSurface::set_reference(int groupbit)
+{
+  double **x = atom->x, **st = store_->astore;
+  const int *mask = atom->mask;
+  const int track = mgroupbit_ | groupbit;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (mask[i] & track) domain->x2lamda(x[i], st[i]);
+    st[i][3] = comm->me;
+  }
+  for (int k = 0; k < 6; ++k) hbuild_[k] = domain->h[k];
+  disp_form_ = false;
+}
+
+// Wraps, exchanges and sorts move atoms by box vectors and between ranks: across them the store
+// holds each atom's displacement, which they do not change. A box that changed in between (a
+// flip, a shrink-wrapped boundary) makes the lists afresh.
+void BloodlbSurface::pre_exchange()
+{
+  if (!store_ || disp_form_ || list_build_ < 0 || update->whichflag != 1) return;
+  double **x = atom->x, **st = store_->astore;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    double xa[3];
+    domain->lamda2x(st[i], xa);
+    for (int d = 0; d < 3; ++d) st[i][d] = x[i][d] - xa[d];
+  }
+  for (int k = 0; k < 6; ++k) hpre_[k] = domain->h[k];
+  for (int d = 0; d < 3; ++d) hpre_[6 + d] = domain->boxlo[d];
+  disp_form_ = true;
+}
+
+void BloodlbSurface::post_neighbor()
+{
+  if (!disp_form_) return;
+  disp_form_ = false;
+  for (int k = 0; k < 6; ++k)
+    if (hpre_[k] != domain->h[k]) invalidate();
+  for (int d = 0; d < 3; ++d)
+    if (hpre_[6 + d] != domain->boxlo[d]) invalidate();
+  if (list_build_ < 0) return;
+  double **x = atom->x, **st = store_->astore;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    double xr[3];
+    for (int d = 0; d < 3; ++d) xr[d] = x[i][d] - st[i][d];
+    domain->x2lamda(xr, st[i]);
+  }
+}
+
+// the triangles within reach of each of the points (owned), appended to tmp_* as one record
+// per point with any; slot_[i] the record of point i. Triangles with a corner not on this rank
+// are kept (not known to be out of reach), without corners.
+void BloodlbSurface::search(double reach, int groupbit, bool other_cells, const std::vector<int> &points)
 {
   double **x = atom->x;
-  bool fresh = list_build_ != neighbor->ncalls || cutoff != list_cut_ || skin != list_skin_ ||
-      groupbit != list_group_ || other_cells != list_other_;
-  if (!fresh) {
-    // the largest displacement since the build, against skin/2 (a NaN rebuilds, and fails there)
-    const double lim = 0.25 * skin * skin;
-    const double *xb = xbuild_.data();
-    for (std::size_t k = 0; k < track_.size() && !fresh; ++k, xb += 3) {
-      const double *xj = x[track_[k]];
-      const double dx = xj[0] - xb[0], dy = xj[1] - xb[1], dz = xj[2] - xb[2];
-      fresh = !(dx * dx + dy * dy + dz * dz <= lim);
-    }
-  }
-  if (!fresh) return false;
-
   const tagint *molecule = atom->molecule;
-  const double reach = cutoff + skin;
-  bin(reach);
+  (void) groupbit;
+  for (const int i : points) {
+    const int n = near(i, other_cells);
+    const std::size_t before = tmp_tri_.size();
+    for (int q = 0; q < n; ++q) {
+      const int *v = &ctri_[3 * (std::size_t) q];
+      if (v[0] < 0 || v[1] < 0 || v[2] < 0) {
+        tmp_tri_.push_back(cand_[q]);
+        tmp_cor_.insert(tmp_cor_.end(), {-1, -1, -1});
+        continue;
+      }
+      if (other_cells && molecule[v[0]] == molecule[i]) continue;
+      if (!(bloodlb::morse::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]).d < reach)) continue;
+      tmp_tri_.push_back(cand_[q]);
+      tmp_cor_.insert(tmp_cor_.end(), v, v + 3);
+    }
+    if (tmp_tri_.size() == before) continue;
+    slot_[i] = (int) tmp_pt_.size();
+    tmp_pt_.push_back(i);
+    tmp_beg_.push_back((int) before);
+  }
+}
+
+bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool other_cells)
+{
+  const bigint ncalls = neighbor->ncalls;
+  const double R = cutoff + lmax + 2.0 * skin;
+  bool fresh = list_build_ < 0 || !store_ || cutoff != list_cut_ || skin != list_skin_ ||
+      groupbit != list_group_ || other_cells != list_other_ || (update->whichflag != 1 && mapped_ != ncalls);
+  double used = 0.0;
+  if (!fresh) {
+    used = slack(R, groupbit);
+    fresh = !(used <= skin);
+  }
+  if (!fresh && mapped_ == ncalls) return false;
+  // points that came from another rank (their list is the other rank's) are searched here
+  // between builds, farther than a build's reach by `used`: if the ghosts do not reach as far,
+  // every rank makes the lists afresh
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  if (!fresh && used > arrival_room_) {
+    double **st = store_->astore;
+    int mine = 0, any = 0;
+    for (int i = 0; i < nlocal && !mine; ++i) mine = (mask[i] & groupbit) && st[i][3] != comm->me;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+    fresh = any != 0;
+  }
+
+  const tagint *tag = atom->tag;
+  double **x = atom->x;
+  tmp_pt_.clear();
+  tmp_beg_.clear();
+  tmp_tri_.clear();
+  tmp_cor_.clear();
+  slot_.assign(nlocal, -1);
+  if (fresh) {
+    bin(cutoff + skin);
+    search(cutoff + skin, groupbit, other_cells, in_bin_order(groupbit));
+    set_reference(groupbit);
+    list_build_ = ncalls;
+    list_cut_ = cutoff;
+    list_skin_ = skin;
+    list_group_ = groupbit;
+    list_other_ = other_cells;
+    list_builds++;
+  } else {
+    // re-neighboured: the lists by atom ID to the new local indices; a corner's image is the one
+    // closest to the point (the only one within half the box's width of it, as every listed
+    // corner is); a corner without that image here is out of reach until the next re-neighbouring
+    const double w = min_width(), wsq = 0.25 * w * w;
+    double **st = store_->astore;
+    for (std::size_t k = 0; k < mtag_.size(); ++k) {
+      const int i = atom->map(mtag_[k]);
+      if (i < 0 || i >= nlocal) continue;    // owned elsewhere now: searched there
+      cmap_.clear();
+      auto corner = [&](tagint tv) {
+        for (const auto &c : cmap_)
+          if (c.first == tv) return c.second;
+        int j = atom->map(tv);
+        if (j >= 0) {
+          j = domain->closest_image(i, j);
+          const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+          if (!(dx * dx + dy * dy + dz * dz < wsq)) j = -1;
+        }
+        cmap_.emplace_back(tv, j);
+        return j;
+      };
+      slot_[i] = (int) tmp_pt_.size();
+      tmp_pt_.push_back(i);
+      tmp_beg_.push_back((int) tmp_tri_.size());
+      for (int e = mbeg_[k]; e < mbeg_[k + 1]; ++e) {
+        const int t = mtri_[e];
+        int v[3];
+        for (int c = 0; c < 3; ++c) v[c] = corner(tri[3 * t + c]);
+        if (v[0] < 0 || v[1] < 0 || v[2] < 0) v[0] = v[1] = v[2] = -1;
+        tmp_tri_.push_back(t);
+        tmp_cor_.insert(tmp_cor_.end(), v, v + 3);
+      }
+    }
+    // points that came from another rank since the lists were made: searched now, as far as the
+    // bound may still let a triangle come (it has used `used` of the skin since the build)
+    arrivals_.clear();
+    for (int i = 0; i < nlocal; ++i)
+      if ((mask[i] & groupbit) && slot_[i] < 0 && st[i][3] != comm->me) {
+        arrivals_.push_back(i);
+        st[i][3] = comm->me;
+      }
+    if (!arrivals_.empty()) {
+      list_arrivals += (bigint) arrivals_.size();
+      bin(cutoff + skin + used);
+      search(cutoff + skin + used, groupbit, other_cells, arrivals_);
+    }
+    list_remaps++;
+  }
+  mapped_ = ncalls;
+
+  // points in ascending local index, each list in ascending triangle index (as near() gives it)
   lpt_.clear();
   lbeg_.assign(1, 0);
   lcor_.clear();
-  for (const int i : in_bin_order(groupbit)) {
-    const int n = near(i, other_cells);
+  mtag_.clear();
+  mbeg_.assign(1, 0);
+  mtri_.clear();
+  tmp_beg_.push_back((int) tmp_tri_.size());    // records are contiguous: r ends where r + 1 begins
+  for (int i = 0; i < nlocal; ++i) {
+    const int r = slot_[i];
+    if (r < 0) continue;
     const std::size_t before = lcor_.size();
-    for (int q = 0; q < n; ++q) {
-      const int *v = &ctri_[3 * (std::size_t) q];
-      if (other_cells && molecule[v[0]] == molecule[i]) continue;
-      if (!(bloodlb::morse::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]).d < reach)) continue;
-      lcor_.insert(lcor_.end(), v, v + 3);
+    for (int e = tmp_beg_[r]; e < tmp_beg_[r + 1]; ++e) {
+      mtri_.push_back(tmp_tri_[e]);
+      const int *v = &tmp_cor_[3 * (std::size_t) e];
+      if (v[0] >= 0) lcor_.insert(lcor_.end(), v, v + 3);
     }
+    if (mtri_.size() == (std::size_t) mbeg_.back()) continue;
+    mtag_.push_back(tag[i]);
+    mbeg_.push_back((int) mtri_.size());
     if (lcor_.size() == before) continue;
     lpt_.push_back(i);
     lbeg_.push_back((int) (lcor_.size() / 3));
   }
-  const int nall = atom->nlocal + atom->nghost;
-  const int *mask = atom->mask;
-  track_.clear();
-  xbuild_.clear();
-  for (int j = 0; j < nall; ++j)
-    if (mask[j] & (mgroupbit_ | groupbit)) {
-      track_.push_back(j);
-      xbuild_.insert(xbuild_.end(), x[j], x[j] + 3);
-    }
-  list_build_ = neighbor->ncalls;
-  list_cut_ = cutoff;
-  list_skin_ = skin;
-  list_group_ = groupbit;
-  list_other_ = other_cells;
-  list_builds++;
-  return true;
+  return fresh;
 }
 
 void BloodlbSurface::zero_forces()
@@ -565,7 +780,8 @@ double BloodlbSurface::memory_usage() const
   return 3.0 * nmax_ * sizeof(double) + tri.capacity() * sizeof(tagint) +
       (inc.capacity() + inc_off.capacity() + 2 * vstamp_.capacity() + img_.capacity() + 2 * img_beg_.capacity() + 2 * bimg_.capacity() +
        bstart_.capacity() + 3 * bj_.capacity()) * sizeof(int) +
-      (bx_.capacity() + xbuild_.capacity()) * sizeof(double) +
-      (lpt_.capacity() + lbeg_.capacity() + lcor_.capacity() + track_.capacity()) * sizeof(int) +
+      bx_.capacity() * sizeof(double) +
+      (lpt_.capacity() + lbeg_.capacity() + lcor_.capacity() + mbeg_.capacity() + mtri_.capacity()) * sizeof(int) +
+      mtag_.capacity() * sizeof(tagint) +
       (bmol_.capacity() + btag_.capacity() + bone_.capacity()) * sizeof(tagint);
 }

@@ -54,7 +54,7 @@ class BloodlbSurface : protected Pointers {
   // membrane atoms into bins (once per step, before the loop, after check_edges); near() then
   // returns every triangle within `cutoff` of x[i] with all triangles sharing their vertices
   // near it (more may come), by index, each with its corners' local indices at their images
-  // closest to i. Returns the number of candidates. other_cells: only triangles of molecules
+  // closest to i (-1 for a corner not on this rank). Returns the number of candidates. other_cells: only triangles of molecules
   // other than i's (bins holding i's cell alone are skipped).
   void bin(double cutoff);
   int near(int i, bool other_cells = false);
@@ -63,20 +63,32 @@ class BloodlbSurface : protected Pointers {
   const std::vector<int> &candidates() const { return cand_; }
   const std::vector<int> &candidate_vertices() const { return ctri_; }    // 3 local indices each
 
-  // Candidate lists kept between steps (a Verlet skin on the triangles): refresh() gives each
-  // owned point of groupbit the triangles within cutoff + skin of it (by exact point-triangle
-  // distance; other_cells: of molecules other than the point's), in bin order, and keeps them
-  // while no point or membrane atom has moved more than skin/2 since (a point-triangle distance
-  // changes by at most twice the largest displacement, so every triangle now within the cutoff
-  // is in the list, and with it every triangle sharing its closest feature) and LAMMPS has not
-  // re-neighboured (local indices change). Call after check_edges. True if made afresh.
+  // Candidate lists kept between steps and across LAMMPS re-neighbourings (a Verlet skin on the
+  // triangles). refresh() gives each owned point of groupbit the triangles within cutoff + skin
+  // of it (exact point-triangle distance; other_cells: of molecules other than the point's),
+  // stored by atom IDs and triangle index, the corners at their images closest to the point.
+  // They are searched afresh only when some point or membrane atom (any rank) may have come
+  // closer to a triangle than skin allows since then: the bound is the largest displacement
+  // relative to the box's affine deformation (twice) plus what that deformation does to the
+  // listed pairs (see slack()). A re-neighbouring maps them to the new local indices; points
+  // that came from another rank are searched there and then (with the reach the bound has used
+  // up added). Lists ordered by the points' local indices, each in ascending triangle index:
+  // the sums are those of lists made every step, bit for bit. Call after check_edges. True if
+  // made afresh.
   bool refresh(double cutoff, double skin, int groupbit, bool other_cells);
   void invalidate() { list_build_ = -1; }    // made afresh at the next refresh
   int list_points() const { return (int) lpt_.size(); }
   int list_point(int k) const { return lpt_[k]; }
   int list_size(int k) const { return lbeg_[k + 1] - lbeg_[k]; }
   const int *list_vertices(int k) const { return lcor_.data() + 3 * (std::size_t) lbeg_[k]; }
-  bigint list_builds = 0;    // lists made since the fix's setup
+  bigint list_builds = 0;    // lists made afresh since the fix's setup
+  bigint list_remaps = 0;    // lists mapped to new local indices since the fix's setup
+  bigint list_arrivals = 0;    // points searched on their own, having come from another rank
+  // the per-atom reference of the displacement bound, which moves with the atoms (a fix STORE
+  // the owning fix creates in its post_constructor and deletes with it)
+  void make_store(const std::string &fix_id);
+  void pre_exchange();     // the owning fix's: the reference as a displacement ...
+  void post_neighbor();    // ... and back, for the atoms' new positions (wrapped, migrated)
 
   // forces on owned and ghost atoms: zero before the loop, reverse-communicate, add to atom->f
   void zero_forces();
@@ -102,6 +114,7 @@ class BloodlbSurface : protected Pointers {
   std::vector<int> img_beg_, img_cnt_, img_, bimg_;
   bigint img_build_ = -1;    // neighbor->ncalls img_ was made for
   void incident_images();
+  void fill_images(int j);
   std::vector<int> own_;    // the owned triangles' local indices (closest images), 3 each
   // the bins of bin(): origin, width, counts, and per binned atom (in bin order) its position,
   // local index and molecule; per bin the one molecule it holds (-1: several, 0: none)
@@ -112,14 +125,28 @@ class BloodlbSurface : protected Pointers {
   std::vector<tagint> bmol_, btag_, bone_;
   int bin_of(const double *x) const;
   bigint own_build_;        // neighbor->ncalls own_ was made for
-  // refresh(): per listed point its triangles' corners (3 local indices each, from lbeg_), and
-  // the positions of the tracked atoms (points and membrane atoms, owned and ghost) at the build
-  std::vector<int> lpt_, lbeg_, lcor_, track_;
-  std::vector<double> xbuild_;
-  bigint list_build_ = -1;
+  // refresh(): per listed point (local index, ascending) its present triangles' corners (3 local
+  // indices each, from lbeg_); the same lists by atom ID and triangle index, with the
+  // triangles whose corners are not on this rank now (mbeg_, mtri_)
+  std::vector<int> lpt_, lbeg_, lcor_, mbeg_, mtri_;
+  std::vector<tagint> mtag_;
+  bigint list_build_ = -1, mapped_ = -1;    // neighbor->ncalls of the build and the mapping
   double list_cut_ = -1.0, list_skin_ = -1.0;
   int list_group_ = 0;
   bool list_other_ = false;
+  double hbuild_[6] = {0, 0, 0, 0, 0, 0};    // the box (domain->h) when the lists were made
+  double hpre_[9];                           // box and origin at pre_exchange
+  bool disp_form_ = false;                   // store holds displacements (pre_exchange)
+  class FixStore *store_ = nullptr;          // per atom: reference (3), rank whose list has it
+  std::string store_id_;
+  double slack(double R, int groupbit) const;
+  void search(double reach, int groupbit, bool other_cells, const std::vector<int> &points);
+  void set_reference(int groupbit);
+  std::vector<int> slot_, tmp_beg_, tmp_tri_, tmp_cor_, tmp_pt_, arrivals_;
+  std::vector<std::pair<tagint, int>> cmap_;    // per point: corner ID -> local index
+  std::vector<int> img_made_;                   // incident rows filled (lazily) for this build
+  double min_width() const;
+  double arrival_room_ = 0.0;    // how far the ghosts reach beyond a build's search (check_cutoff)
   int stamp_;
 };
 

@@ -69,14 +69,14 @@ FixBloodlbContact::FixBloodlbContact(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;    // the energy
   extscalar = 1;
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 6;
   extvector = 0;
   global_freq = 1;
   energy_global_flag = 1;
   virial_global_flag = 1;
   thermo_virial = 1;
   comm_reverse = 3;
-  for (int k = 0; k < 4; ++k) stats_[k] = reduced_[k] = 0.0;
+  for (int k = 0; k < 6; ++k) stats_[k] = reduced_[k] = 0.0;
   surf_ = new BloodlbSurface(lmp, "Fix bloodlb/contact", "cutoff");
 }
 
@@ -85,9 +85,25 @@ FixBloodlbContact::~FixBloodlbContact()
   delete surf_;
 }
 
+void FixBloodlbContact::post_constructor()
+{
+  surf_->make_store(id);
+}
+
 int FixBloodlbContact::setmask()
 {
-  return POST_FORCE | MIN_POST_FORCE;
+  return POST_FORCE | MIN_POST_FORCE | PRE_EXCHANGE | POST_NEIGHBOR;
+}
+
+// the candidate lists' reference positions across wraps and migration (bloodlb_surface)
+void FixBloodlbContact::pre_exchange()
+{
+  surf_->pre_exchange();
+}
+
+void FixBloodlbContact::post_neighbor()
+{
+  surf_->post_neighbor();
 }
 
 void FixBloodlbContact::init()
@@ -123,14 +139,14 @@ void FixBloodlbContact::setup(int vflag)
                         "cutoff + lmax = {:.6g} + {:.6g}, search skin {:.6g}\n", surf_->tri.size() / 3, delta_, rc_,
                    rc_, surf_->lmax, skin_);
   surf_->invalidate();
-  surf_->list_builds = 0;
+  surf_->list_builds = surf_->list_remaps = surf_->list_arrivals = 0;
   compute(vflag);
 }
 
 void FixBloodlbContact::min_setup(int vflag)
 {
   surf_->invalidate();
-  surf_->list_builds = 0;
+  surf_->list_builds = surf_->list_remaps = surf_->list_arrivals = 0;
   compute(vflag);
 }
 
@@ -213,6 +229,8 @@ void FixBloodlbContact::compute(int vflag)
   stats_[1] = smin;
   stats_[2] = ninside;
   stats_[3] = (double) surf_->list_builds;
+  stats_[4] = (double) surf_->list_remaps;
+  stats_[5] = (double) surf_->list_arrivals;
   comm->reverse_comm_fix(this);
   surf_->add_forces();
 }
@@ -228,14 +246,17 @@ double FixBloodlbContact::compute_scalar()
 
 // 1: vertex-cell contacts (signed distance < cutoff); 2: smallest signed distance (the cutoff if
 // none, < 0 for a vertex inside another cell); 3: contacts of vertices inside another cell;
-// 4: candidate lists made since setup (largest over the ranks)
+// 4: candidate lists made since setup (largest over the ranks); 5: times they were mapped to new
+// local indices after a re-neighbouring instead (largest over the ranks); 6: points searched on
+// their own after they came from another rank (sum over the ranks)
 double FixBloodlbContact::compute_vector(int n)
 {
   if (!stats_reduced_) {
     MPI_Allreduce(&stats_[0], &reduced_[0], 1, MPI_DOUBLE, MPI_SUM, world);
     MPI_Allreduce(&stats_[1], &reduced_[1], 1, MPI_DOUBLE, MPI_MIN, world);
     MPI_Allreduce(&stats_[2], &reduced_[2], 1, MPI_DOUBLE, MPI_SUM, world);
-    MPI_Allreduce(&stats_[3], &reduced_[3], 1, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(&stats_[3], &reduced_[3], 2, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(&stats_[5], &reduced_[5], 1, MPI_DOUBLE, MPI_SUM, world);
     stats_reduced_ = true;
   }
   return reduced_[n];

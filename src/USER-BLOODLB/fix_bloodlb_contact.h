@@ -24,7 +24,10 @@ class FixBloodlbContact : public Fix {
  public:
   FixBloodlbContact(class LAMMPS *, int, char **);
   ~FixBloodlbContact() override;
+  void post_constructor() override;
   int setmask() override;
+  void pre_exchange() override;
+  void post_neighbor() override;
   void init() override;
   void setup(int) override;
   void min_setup(int) override;
@@ -42,7 +45,7 @@ class FixBloodlbContact : public Fix {
   double skin_user_ = -1.0, skin_ = 0.0;
   static constexpr double SKIN_DEFAULT = 0.5;
   class BloodlbSurface *surf_;
-  double energy_, reduced_energy_, stats_[4], reduced_[4];
+  double energy_, reduced_energy_, stats_[6], reduced_[6];
   struct Contact {
     tagint cell;
     bloodlb::morse::Closest c;

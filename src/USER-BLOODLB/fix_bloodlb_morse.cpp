@@ -94,14 +94,14 @@ FixBloodlbMorse::FixBloodlbMorse(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;    // the energy
   extscalar = 1;
   vector_flag = 1;
-  size_vector = 7;
+  size_vector = 9;
   extvector = 0;
   global_freq = 1;
   energy_global_flag = 1;
   virial_global_flag = 1;
   thermo_virial = 1;
   comm_reverse = 3;
-  for (int k = 0; k < 7; ++k) stats_[k] = reduced_[k] = 0.0;
+  for (int k = 0; k < 9; ++k) stats_[k] = reduced_[k] = 0.0;
   dmin_run_ = morse_.r0;
   surf_ = new BloodlbSurface(lmp, "Fix bloodlb/morse", "r0");
 }
@@ -111,9 +111,25 @@ FixBloodlbMorse::~FixBloodlbMorse()
   delete surf_;
 }
 
+void FixBloodlbMorse::post_constructor()
+{
+  surf_->make_store(id);
+}
+
 int FixBloodlbMorse::setmask()
 {
-  return POST_FORCE | MIN_POST_FORCE;
+  return POST_FORCE | MIN_POST_FORCE | PRE_EXCHANGE | POST_NEIGHBOR;
+}
+
+// the candidate lists' reference positions across wraps and migration (bloodlb_surface)
+void FixBloodlbMorse::pre_exchange()
+{
+  surf_->pre_exchange();
+}
+
+void FixBloodlbMorse::post_neighbor()
+{
+  surf_->post_neighbor();
 }
 
 void FixBloodlbMorse::init()
@@ -332,14 +348,14 @@ void FixBloodlbMorse::setup(int vflag)
                    morse_.r0, surf_->lmax, skin_, kappa_, implicit_ ? "implicit: backward-Euler force" : "explicit");
   dmin_run_ = morse_.r0;
   surf_->invalidate();
-  surf_->list_builds = 0;
+  surf_->list_builds = surf_->list_remaps = surf_->list_arrivals = 0;
   compute(vflag, false);
 }
 
 void FixBloodlbMorse::min_setup(int vflag)
 {
   surf_->invalidate();
-  surf_->list_builds = 0;
+  surf_->list_builds = surf_->list_remaps = surf_->list_arrivals = 0;
   compute(vflag, true);
 }
 
@@ -433,6 +449,8 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   stats_[4] = dmin_run_;
   stats_[5] = ninside;
   stats_[6] = (double) surf_->list_builds;
+  stats_[7] = (double) surf_->list_remaps;
+  stats_[8] = (double) surf_->list_arrivals;
 
   comm->reverse_comm_fix(this);
   surf_->add_forces();
@@ -451,7 +469,9 @@ double FixBloodlbMorse::compute_scalar()
 // < 0 for an NP inside a cell); 3: largest contact force; 4: the stiffness ratio
 // dt * mobility * U''(r0) (> 2: explicit would be unstable); 5: smallest signed contact distance
 // since the run started; 6: contacts of NPs inside a cell (pushed outwards); 7: candidate lists
-// made since setup (largest over the ranks)
+// made since setup (largest over the ranks); 8: times they were mapped to new local indices after
+// a re-neighbouring instead (largest over the ranks); 9: NPs searched on their own after they came
+// from another rank (sum over the ranks)
 double FixBloodlbMorse::compute_vector(int n)
 {
   if (!stats_reduced_) {
@@ -461,7 +481,8 @@ double FixBloodlbMorse::compute_vector(int n)
     reduced_[3] = kappa_;
     MPI_Allreduce(&stats_[4], &reduced_[4], 1, MPI_DOUBLE, MPI_MIN, world);
     MPI_Allreduce(&stats_[5], &reduced_[5], 1, MPI_DOUBLE, MPI_SUM, world);
-    MPI_Allreduce(&stats_[6], &reduced_[6], 1, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(&stats_[6], &reduced_[6], 2, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(&stats_[8], &reduced_[8], 1, MPI_DOUBLE, MPI_SUM, world);
     stats_reduced_ = true;
   }
   return reduced_[n];

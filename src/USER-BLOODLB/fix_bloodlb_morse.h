@@ -25,7 +25,10 @@ class FixBloodlbMorse : public Fix {
  public:
   FixBloodlbMorse(class LAMMPS *, int, char **);
   ~FixBloodlbMorse() override;
+  void post_constructor() override;
   int setmask() override;
+  void pre_exchange() override;
+  void post_neighbor() override;
   void init() override;
   void setup(int) override;
   void min_setup(int) override;
@@ -52,7 +55,7 @@ class FixBloodlbMorse : public Fix {
   class BloodlbSurface *surf_;    // the triangles, their search, the forces on their vertices
 
   // this rank's share of the outputs, reduced on demand
-  double energy_, reduced_energy_, stats_[7], reduced_[7];
+  double energy_, reduced_energy_, stats_[9], reduced_[9];
   struct Contact {
     tagint cell;
     bloodlb::morse::Closest c;
