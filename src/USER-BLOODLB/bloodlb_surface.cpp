@@ -44,6 +44,23 @@ void BloodlbSurface::make_store(const std::string &fix_id)
   store_ = dynamic_cast<FixStore *>(modify->add_fix(fmt::format("{} all STORE peratom 0 4", store_id_)));
 }
 
+// The copy of atom m (any, as atom->map gives it) closest to atom i. At most one copy lies within
+// half the box's width of i (two copies are a box vector apart): when the first such copy is met
+// on the way through the copies, it is the closest, and the rest need no visit (most corners and
+// edges are that close). half2: (half the smallest width between opposite faces)^2.
+int BloodlbSurface::near_image(int i, int m, double half2) const
+{
+  if (m < 0) return m;
+  double **x = atom->x;
+  const int *sametag = atom->sametag;
+  const double *xi = x[i];
+  for (int j = m; j >= 0; j = sametag[j]) {
+    const double dx = x[j][0] - xi[0], dy = x[j][1] - xi[1], dz = x[j][2] - xi[2];
+    if (dx * dx + dy * dy + dz * dz < half2) return j;
+  }
+  return domain->closest_image(i, m);
+}
+
 bool BloodlbSurface::triangle_images(Atom *atom, Domain *domain, int i, tagint a, tagint c, int v[3])
 {
   const int ja = atom->map(a), jc = atom->map(c);
@@ -123,6 +140,12 @@ void BloodlbSurface::build(int mgroupbit, const std::string &mgroup_id, double l
   img_build_ = -1;
 }
 
+double BloodlbSurface::half_width2() const
+{
+  const double h = 0.5 * min_width();
+  return h * h;
+}
+
 // smallest distance between opposite faces of the box (of the prism)
 double BloodlbSurface::min_width() const
 {
@@ -161,13 +184,12 @@ void BloodlbSurface::check_cutoff(double cut, double search_skin)
   // a search between two builds (points that came from another rank) reaches farther by what
   // the skin has used up since the build: up to this much, else the lists are made afresh
   arrival_room_ = cutghost - cut2;
-  // one image per membrane atom in each point's list (see near); listed corners stay within
-  // cutoff + lmax + 4 search skins of their point (refresh), which tells their image
+  // one image per membrane atom in each point's list (see near)
   const double wmin = min_width();
-  const double wcut = std::max(cut + search_skin, rc + lmax + 4.0 * search_skin);
+  const double wcut = cut + search_skin;
   if (2.0 * wcut >= wmin)
-    error->all(FLERR, "{}: the box ({:.6g} between opposite faces) must be wider than twice {} + search skin "
-                      "(and twice {} + lmax + 4 search skin) = {:.6g}", who_, wmin, what, cutname_, wcut);
+    error->all(FLERR, "{}: the box ({:.6g} between opposite faces) must be wider than twice {} + search skin = "
+                      "{:.6g}", who_, wmin, what, wcut);
 }
 
 void BloodlbSurface::check_edges()
@@ -178,11 +200,13 @@ void BloodlbSurface::check_edges()
   // and their closest images up once per build
   if (own_build_ != neighbor->ncalls) {
     own_.clear();
+    const double half2 = half_width2();
     for (int i = 0; i < atom->nlocal; ++i) {
       if (!(atom->mask[i] & mgroupbit_)) continue;
       owned_triangles(atom, i, [&](tagint a, tagint c) {
-        int v[3];
-        if (!triangle_images(atom, domain, i, a, c, v))
+        const int ja = atom->map(a), jc = atom->map(c);
+        const int v[3] = {near_image(i, ja, half2), i, near_image(i, jc, half2)};
+        if (ja < 0 || jc < 0)
           error->one(FLERR, "{}: atom {} of a triangle of atom {} is missing on this rank at step {} (increase "
                             "comm_modify cutoff)", who_, atom->map(a) < 0 ? a : c, tag[i], update->ntimestep);
         own_.insert(own_.end(), v, v + 3);
@@ -247,7 +271,7 @@ void BloodlbSurface::fill_images(int j)
     for (int v = 0; v < 3; ++v) {
       const tagint tv = tri[3 * t + v];
       const int m = tv == tag[j] ? j : atom->map(tv);
-      im[1 + v] = m < 0 ? -1 : (tv == tag[j] ? j : domain->closest_image(j, m));
+      im[1 + v] = m < 0 ? -1 : (tv == tag[j] ? j : near_image(j, m, half2_));
     }
   }
   img_made_[j] = 1;
@@ -263,6 +287,7 @@ void BloodlbSurface::fill_images(int j)
 void BloodlbSurface::bin(double cutoff)
 {
   const double rc = cutoff + COVER * ledge;
+  half2_ = half_width2();    // for the rows near() fills from now on
   cutoff_ = cutoff;
   rc_ = rc;
   rcsq_ = rc * rc;
@@ -471,47 +496,59 @@ int BloodlbSurface::near(int i, bool other_cells)
   return (int) cand_.size();
 }
 
-// How much closer than at the build any point may have come to any triangle: the relative
-// position of two atoms (their images near each other) is r = F r0 + e, F = h hbuild^-1 the
-// box's deformation since the build and e the difference of their displacements relative to it
-// (an atom at fixed box fractions has none), so |r - r0| <= ||F - I|| |r0| + 2 max |disp|, and a
-// point-triangle distance changes by at most the largest change of its corners' r. Every pair
-// that can come within the cutoff before this reaches the skin had |r0| <= R = cutoff + lmax +
-// 2 skin. The displacements are those of the owned atoms of every rank; a ghost's is its
-// owner's plus the box term.
-double BloodlbSurface::slack(double R, int groupbit) const
+// ||(A - B) B^-1||_F for boxes A, B (domain->h: upper triangular [[h0 h5 h4] [0 h1 h3] [0 0 h2]]),
+// which bounds ||A B^-1|| - 1 (the spectral norm)
+static double box_strain(const double *a, const double *b, bool tri)
 {
-  const double *h = domain->h, *hb = hbuild_;
-  const bool tri = domain->triclinic;
   auto H = [tri](const double *g, int k) { return (k < 3 || tri) ? g[k] : 0.0; };
-  // F - I = (H - Hb) Hb^-1, H upper triangular [[h0 h5 h4] [0 h1 h3] [0 0 h2]]
-  const double i00 = 1.0 / hb[0], i11 = 1.0 / hb[1], i22 = 1.0 / hb[2];
-  const double i01 = -H(hb, 5) * i00 * i11, i12 = -H(hb, 3) * i11 * i22;
-  const double i02 = (H(hb, 5) * H(hb, 3) - hb[1] * H(hb, 4)) * i00 * i11 * i22;
+  const double i00 = 1.0 / b[0], i11 = 1.0 / b[1], i22 = 1.0 / b[2];
+  const double i01 = -H(b, 5) * i00 * i11, i12 = -H(b, 3) * i11 * i22;
+  const double i02 = (H(b, 5) * H(b, 3) - b[1] * H(b, 4)) * i00 * i11 * i22;
   double d[6];
-  for (int k = 0; k < 6; ++k) d[k] = H(h, k) - H(hb, k);
+  for (int k = 0; k < 6; ++k) d[k] = H(a, k) - H(b, k);
   const double m[6] = {d[0] * i00, d[0] * i01 + d[5] * i11, d[0] * i02 + d[5] * i12 + d[4] * i22,
                        d[1] * i11, d[1] * i12 + d[3] * i22, d[2] * i22};
   double f2 = 0.0;
   for (double v : m) f2 += v * v;
+  return f2 <= 1e300 ? std::sqrt(f2) : 1e300;
+}
 
+// How far the atoms may have gone from the lists' geometry since the build. The position of an
+// atom's image relative to a point is r = F r0 + e, F = h hbuild^-1 the box's deformation since
+// the build and e the difference of the two atoms' displacements relative to it (an atom at fixed
+// box fractions has none; a common translation cancels, so |e| <= 2 D with 2 D the diagonal of
+// the box bounding every displacement, over the owned points and membrane atoms of every rank: a
+// ghost's is its owner's, the box term covers its image). For the closest point of a triangle
+// now, sum_k w_k r_k, the same weights at the build give d0 <= ||F^-1|| (d + 2 D): a triangle
+// within the cutoff now was within ||F^-1|| (cutoff + 2 D) then. Returns D and sets
+// finv >= ||F^-1|| - 1 and f >= ||F|| - 1.
+double BloodlbSurface::slack(int groupbit, double &finv, double &f) const
+{
+  const bool tri = domain->triclinic;
+  finv = box_strain(hbuild_, domain->h, tri);
+  f = box_strain(domain->h, hbuild_, tri);
   double **x = atom->x, **st = store_->astore;
   const int *mask = atom->mask;
   const int track = mgroupbit_ | groupbit;
-  double mine = 0.0;
+  double mine[6] = {-1e300, -1e300, -1e300, -1e300, -1e300, -1e300}, all[6];    // max, -min per axis
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & track)) continue;
     double xa[3];
     domain->lamda2x(st[i], xa);
-    const double dx = x[i][0] - xa[0], dy = x[i][1] - xa[1], dz = x[i][2] - xa[2];
-    double r2 = dx * dx + dy * dy + dz * dz;
-    if (!(r2 <= 1e300)) r2 = 1e300;    // NaN: made afresh (and checked there)
-    mine = std::max(mine, r2);
+    for (int d = 0; d < 3; ++d) {
+      double e = x[i][d] - xa[d];
+      if (!(std::fabs(e) <= 1e300)) e = 1e300;    // NaN: made afresh (and checked there)
+      mine[d] = std::max(mine[d], e);
+      mine[3 + d] = std::max(mine[3 + d], -e);
+    }
   }
-  double all = 0.0;
-  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_MAX, world);
-  if (!(f2 <= 1e300)) return 1e300;
-  return std::sqrt(f2) * R + 2.0 * std::sqrt(all);
+  MPI_Allreduce(mine, all, 6, MPI_DOUBLE, MPI_MAX, world);
+  double diag2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const double w = all[d] + all[3 + d];
+    if (w > 0.0) diag2 += w * w;
+  }
+  return diag2 <= 1e300 ? 0.5 * std::sqrt(diag2) : 1e300;
 }
 
 // the reference of the displacements: each owned tracked atom's box fractions now; its list is
@@ -596,21 +633,26 @@ void BloodlbSurface::search(double reach, int groupbit, bool other_cells, const 
 bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool other_cells)
 {
   const bigint ncalls = neighbor->ncalls;
-  const double R = cutoff + lmax + 2.0 * skin;
   bool fresh = list_build_ < 0 || !store_ || cutoff != list_cut_ || skin != list_skin_ ||
       groupbit != list_group_ || other_cells != list_other_ || (update->whichflag != 1 && mapped_ != ncalls);
   double used = 0.0;
   if (!fresh) {
-    used = slack(R, groupbit);
-    fresh = !(used <= skin);
+    double finv = 0.0, f = 0.0;
+    const double D = slack(groupbit, finv, f);
+    fresh = !((1.0 + finv) * (cutoff + 2.0 * D) <= cutoff + skin);
+    // a search now, for a point that came from another rank, must reach every triangle that can
+    // come within the cutoff before the lists are made again: ||F^-1|| (cutoff + 2 D) stays
+    // within cutoff + skin, so reach (1 + f) (cutoff + skin) + 2 D
+    used = f * (cutoff + skin) + 2.0 * D;
   }
   if (!fresh && mapped_ == ncalls) return false;
   // points that came from another rank (their list is the other rank's) are searched here
-  // between builds, farther than a build's reach by `used`: if the ghosts do not reach as far,
-  // every rank makes the lists afresh
+  // between builds, farther than a build's reach by `used`: if the ghosts or the box do not
+  // reach as far, every rank makes the lists afresh
   const int nlocal = atom->nlocal;
   const int *mask = atom->mask;
-  if (!fresh && used > arrival_room_) {
+  const double room = std::min(arrival_room_, 0.5 * min_width() - (cutoff + skin + COVER * lmax));
+  if (!fresh && !(used <= room)) {
     double **st = store_->astore;
     int mine = 0, any = 0;
     for (int i = 0; i < nlocal && !mine; ++i) mine = (mask[i] & groupbit) && st[i][3] != comm->me;
@@ -636,10 +678,13 @@ bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool othe
     list_other_ = other_cells;
     list_builds++;
   } else {
-    // re-neighboured: the lists by atom ID to the new local indices; a corner's image is the one
-    // closest to the point (the only one within half the box's width of it, as every listed
-    // corner is); a corner without that image here is out of reach until the next re-neighbouring
-    const double w = min_width(), wsq = 0.25 * w * w;
+    // re-neighboured: the lists by atom ID to the new local indices, each corner at its image
+    // closest to the point. A triangle that can come within the cutoff before the next
+    // re-neighbouring has its corners within cutoff + lmax + skin of the point, ghosts (the ghost
+    // cutoff) and each the only image within half the box's width: found. A triangle whose
+    // corners came out farther, not all on this rank or not one image of the triangle (an edge
+    // longer than lmax, which check_edges forbids) cannot, and is left out until then.
+    const double l2max = lmax * lmax * (1.0 + 1e-9), half2 = half_width2();
     double **st = store_->astore;
     for (std::size_t k = 0; k < mtag_.size(); ++k) {
       const int i = atom->map(mtag_[k]);
@@ -649,13 +694,13 @@ bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool othe
         for (const auto &c : cmap_)
           if (c.first == tv) return c.second;
         int j = atom->map(tv);
-        if (j >= 0) {
-          j = domain->closest_image(i, j);
-          const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-          if (!(dx * dx + dy * dy + dz * dz < wsq)) j = -1;
-        }
+        if (j >= 0) j = near_image(i, j, half2);
         cmap_.emplace_back(tv, j);
         return j;
+      };
+      auto edge_ok = [&](int a, int b) {
+        const double dx = x[a][0] - x[b][0], dy = x[a][1] - x[b][1], dz = x[a][2] - x[b][2];
+        return dx * dx + dy * dy + dz * dz <= l2max;
       };
       slot_[i] = (int) tmp_pt_.size();
       tmp_pt_.push_back(i);
@@ -664,7 +709,8 @@ bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool othe
         const int t = mtri_[e];
         int v[3];
         for (int c = 0; c < 3; ++c) v[c] = corner(tri[3 * t + c]);
-        if (v[0] < 0 || v[1] < 0 || v[2] < 0) v[0] = v[1] = v[2] = -1;
+        if (v[0] < 0 || v[1] < 0 || v[2] < 0 || !edge_ok(v[0], v[1]) || !edge_ok(v[1], v[2]) || !edge_ok(v[2], v[0]))
+          v[0] = v[1] = v[2] = -1;
         tmp_tri_.push_back(t);
         tmp_cor_.insert(tmp_cor_.end(), v, v + 3);
       }

@@ -67,10 +67,10 @@ class BloodlbSurface : protected Pointers {
   // triangles). refresh() gives each owned point of groupbit the triangles within cutoff + skin
   // of it (exact point-triangle distance; other_cells: of molecules other than the point's),
   // stored by atom IDs and triangle index, the corners at their images closest to the point.
-  // They are searched afresh only when some point or membrane atom (any rank) may have come
-  // closer to a triangle than skin allows since then: the bound is the largest displacement
-  // relative to the box's affine deformation (twice) plus what that deformation does to the
-  // listed pairs (see slack()). A re-neighbouring maps them to the new local indices; points
+  // They are searched afresh only when a triangle not listed may have come within the cutoff:
+  // the bound is ||F^-1|| (cutoff + 2 D) <= cutoff + skin, F the box's deformation since then
+  // and D the largest displacement of a point or membrane atom (any rank) relative to it (see
+  // slack()). A re-neighbouring maps them to the new local indices; points
   // that came from another rank are searched there and then (with the reach the bound has used
   // up added). Lists ordered by the points' local indices, each in ascending triangle index:
   // the sums are those of lists made every step, bit for bit. Call after check_edges. True if
@@ -139,13 +139,16 @@ class BloodlbSurface : protected Pointers {
   bool disp_form_ = false;                   // store holds displacements (pre_exchange)
   class FixStore *store_ = nullptr;          // per atom: reference (3), rank whose list has it
   std::string store_id_;
-  double slack(double R, int groupbit) const;
+  double slack(int groupbit, double &finv, double &f) const;
   void search(double reach, int groupbit, bool other_cells, const std::vector<int> &points);
   void set_reference(int groupbit);
   std::vector<int> slot_, tmp_beg_, tmp_tri_, tmp_cor_, tmp_pt_, arrivals_;
   std::vector<std::pair<tagint, int>> cmap_;    // per point: corner ID -> local index
   std::vector<int> img_made_;                   // incident rows filled (lazily) for this build
   double min_width() const;
+  double half_width2() const;
+  int near_image(int i, int m, double half2) const;
+  double half2_ = 0.0;    // half_width2() of the last bin()
   double arrival_room_ = 0.0;    // how far the ghosts reach beyond a build's search (check_cutoff)
   int stamp_;
 };

@@ -5,8 +5,8 @@ skin criterion (twice the largest displacement relative to the box's deformation
 were made, plus what that deformation does to the listed pairs, beyond the skin) decides when
 they are made again:
   move:  cell B moves onto A by 0.015 um a step (fix move), 40 steps, 0.6 um in all (six times
-         the skin, 0.1 um): the lists must be made exactly when B has moved more than 0.05 um
-         since the last time, at the steps a numpy replay of the rule gives;
+         the skin, 0.1 um): the lists must be made exactly when B has moved more than the skin
+         relative to A since the last time, at the steps a numpy replay of the rule gives;
   shear: both cells still, the box sheared (fix deform xy erate, remap v) so that the image of A
          that B faces slides by 0.05 um a step along x, 2 um in all (eight times the skin, 0.25
          um): only ghost atoms move (the owned ones fall behind the box's deformation), so lists
@@ -87,10 +87,11 @@ def phi(s):
 
 def builds_of_rule():
     """the steps at which the skin rule makes the lists in the move case: B at n V below its
-    start at step n, lists made at setup (step 0) and whenever it moved more than SKIN/2"""
+    start at step n, A still, lists made at setup (step 0) and whenever the displacements' range
+    (B's relative to A's) exceeds SKIN"""
     last, made = 0, [0]
     for n in range(1, STEPS + 1):
-        if (n - last) * V > 0.5 * SKIN:
+        if (n - last) * V > SKIN:
             made.append(n)
             last = n
     return made
