@@ -7,7 +7,11 @@ micro, plasma 1.2 cP), and 208 biconcave cells of 613 spread vertices (rbc_mesh 
 sit at rest shape on a regular 5 x 5 x 9 lattice of slots (disc axes along z, 225 slots, the
 first 208 filled), which at this volume fraction leaves gaps of about 1 dx between the stacked
 discs, so the contact fix has pairs within range from the first step. The box is sheared
-(fix deform xy erate, remap v) as in production.
+(fix deform xy erate, remap v) as in production, and as fast per step as examples/blood_shear
+(its vertices move up to gdot Ly dt / 2 = EDGE_STEP um a step, the fluid starts from the Couette
+profile) with the same neighbor skin, so LAMMPS re-neighbours every few steps in the timed window
+as it does there; the timed run's re-neighbourings (and the contact fix's list builds) go to
+the CSV.
 
 Variants, each timed in its own LAMMPS run by its "Loop time" line (the last, timed run; a short
 run before it is warm-up), round robin over --repeat rounds:
@@ -62,7 +66,10 @@ NV = 613
 SLOTS = (5, 5, 9)            # cell lattice in x, y, z
 DT = 0.0154321               # tau = 0.5 + 3 nu dt / dx^2 ~ 1 for plasma
 ETA = 1.2
-ERATE = 1.0e-3
+# vertices at the box edge move EDGE_STEP um a step, as in examples/blood_shear (gdot Ly dt / 2)
+EDGE_STEP = 0.02
+ERATE = 2.0 * EDGE_STEP / (NY * DX * DT)
+SKIN = 0.5                   # examples/blood_shear's neighbor skin
 # the healthy cell (potentials/rbc_healthy.micro; unittest/membrane/mbtest.py HEALTHY)
 MEMBRANE = dict(mu0=6.3e-3, temp=310.0, x0=0.4545, m=2.0, kd=6.3e-3, kc=2.4e-4, ka=0.3087, kv=0.315)
 CONTACT = "strength 1.0e-3"
@@ -111,7 +118,7 @@ def cells_input(variant, steps, ranks, mol, slots):
              # without a pair style LAMMPS would bin the whole box as one (bins = 1 1 1) and
              # every build of a full list (the contact fix's before it binned its own atoms)
              # would be quadratic in the atoms; kept so that older binaries run the same input
-             "neighbor 0.3 bin", "neigh_modify every 1 delay 0 check yes binsize 1.0"]
+             f"neighbor {SKIN} bin", "neigh_modify every 1 delay 0 check yes binsize 1.0"]
     if variant != "fluid":
         lines.append(f"molecule rbc {mol}")
         lines += [f"create_atoms 0 single {x!r} {y!r} {z!r} mol rbc 4321 remap yes units box"
@@ -126,7 +133,7 @@ def cells_input(variant, steps, ranks, mol, slots):
                       "angle_style bloodlb/area", f"angle_coeff 1 kd {p['kd']}",
                       "dihedral_style bloodlb/bending", f"dihedral_coeff 1 kc {p['kc']}",
                       f"fix cell all bloodlb/cell ka {p['ka']} kv {p['kv']}"]
-    lines.append(f"fix fl all bloodlb/fluid dx {DX!r} viscosity {ETA} density 1.0")
+    lines.append(f"fix fl all bloodlb/fluid dx {DX!r} viscosity {ETA} density 1.0 init couette")
     if variant != "fluid":
         lines.append("fix ibm all bloodlb/ibm fluid fl")
     if variant == "full":
@@ -134,8 +141,8 @@ def cells_input(variant, steps, ranks, mol, slots):
     lines += [f"fix sh all deform 1 xy erate {ERATE} remap v",
               "thermo_style custom step atoms xy", "thermo 0",
               f"run {WARMUP}", f"run {steps}"]
-    if variant == "full":    # the contacts and, where the fix reports them, its list builds
-        lines.append('print "contact: $(f_touch[1]) contacts, energy $(f_touch)"')
+    if variant == "full":    # the contacts and its list builds since the timed run's setup
+        lines.append('print "contact: $(f_touch[1]) contacts, energy $(f_touch), lists made $(f_touch[4])"')
     lines.append("")
     return "\n".join(lines)
 
@@ -222,8 +229,20 @@ def slot_centres(half):
     return out[:NCELL], [sp[d] - 2 * half[d] for d in range(3)]
 
 
+REBUILD_RE = re.compile(r"^Neighbor list builds = (\d+)", re.M)
+LISTS_RE = re.compile(r"^contact: .* lists made (\S+)", re.M)
+
+
 def run_once(args, ranks, inp, steps, log, rundir):
-    return rf.run_timed(args, ranks, inp, steps, log, rundir, SECTION_RE)
+    """run_timed's (loop, sections, atoms, cpu), the sections with the timed run's LAMMPS
+    re-neighbourings ("reneigh") and the contact fix's list builds ("lists", nan without)."""
+    res = rf.run_timed(args, ranks, inp, steps, log, rundir, SECTION_RE)
+    text = Path(log).read_text() if Path(log).exists() else ""
+    builds = REBUILD_RE.findall(text)
+    lists = LISTS_RE.findall(text)
+    res[1]["reneigh"] = int(builds[-1]) if builds else -1
+    res[1]["lists"] = float(lists[-1]) if lists else math.nan
+    return res
 
 
 def report(case, ranks, steps, verts, nodes, res, rows, split):
@@ -238,7 +257,8 @@ def report(case, ranks, steps, verts, nodes, res, rows, split):
         rows.append(dict(case=case, ranks=ranks, variant=v, steps=steps, atoms=atoms,
                          loop_s_min=t, loop_s_max=max(ts), ms_per_step=1e3 * t / steps,
                          bond_s=sec["Bond"], neigh_s=sec["Neigh"], comm_s=sec["Comm"],
-                         modify_s=sec["Modify"], other_s=sec["Other"], cpu_pct=cpu, cpu_s_min=C[v]))
+                         modify_s=sec["Modify"], other_s=sec["Other"], cpu_pct=cpu, cpu_s_min=C[v],
+                         reneighbourings=sec["reneigh"], contact_lists_made=sec["lists"]))
     t_node = T["fluid"] / (nodes * steps)
 
     def line(name, dt, ratio=None):
@@ -268,6 +288,7 @@ def report(case, ranks, steps, verts, nodes, res, rows, split):
                       indicator_ms="",
                       comm_ms_in_full=1e3 * full_sec["Comm"] / steps,
                       neigh_ms_in_full=1e3 * full_sec["Neigh"] / steps,
+                      reneighbourings_in_full=full_sec["reneigh"], contact_lists_made=full_sec["lists"],
                       full_ms=1e3 * T["full"] / steps,
                       step_ratio_to_fluid=T["full"] / T["fluid"],
                       cpu_ns_per_node_step=1e9 * c_node,

@@ -27,6 +27,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_bloodlb_fluid.h"
 #include "fix_bloodlb_np.h"
 #include "force.h"
 #include "group.h"
@@ -175,7 +176,19 @@ void FixBloodlbMorse::init()
   check_inside();
 
   // the ghost atoms must hold every vertex of a triangle within r0 until the next re-neighbouring
-  skin_ = skin_user_ >= 0.0 ? skin_user_ : SKIN_DEFAULT * morse_.r0;
+  // default: half the lattice spacing, as fix bloodlb/contact's at its default range: how long
+  // the lists last is set by how far the flow moves NPs and vertices relative to each other per
+  // step, which scales with the lattice, not with r0 (doc/benchmarks.rst, Cells); r0/2 without
+  // a fluid
+  skin_ = skin_user_;
+  if (skin_ < 0.0) {
+    skin_ = SKIN_DEFAULT * morse_.r0;
+    for (int k = 0; k < modify->nfix; ++k)
+      if (strcmp(modify->fix[k]->style, "bloodlb/fluid") == 0) {
+        skin_ = SKIN_DEFAULT * dynamic_cast<FixBloodlbFluid *>(modify->fix[k])->units().dx;
+        break;
+      }
+  }
   const double cut = morse_.r0 + surf_->lmax + neighbor->skin;
   surf_->check_cutoff(cut, skin_);
 }

@@ -47,7 +47,7 @@ class FixBloodlbMorse : public Fix {
   bool implicit_;
   bool move_inside_;    // 'inside move': NPs found inside a cell at init are moved out
   double lmax_user_;    // largest triangle edge the neighbour search allows (0: from x0)
-  // the candidate lists' skin (refresh); default SKIN_DEFAULT times r0
+  // the candidate lists' skin (refresh); default SKIN_DEFAULT times the fluid's dx (or r0)
   double skin_user_ = -1.0, skin_ = 0.0;
   static constexpr double SKIN_DEFAULT = 0.5;
   class FixBloodlbNP *npfix_;
