@@ -54,8 +54,9 @@ class BloodlbSurface : protected Pointers {
   // membrane atoms into bins (once per step, before the loop, after check_edges); near() then
   // returns every triangle within `cutoff` of x[i] with all triangles sharing their vertices
   // near it (more may come), by index, each with its corners' local indices at their images
-  // closest to i (-1 for a corner not on this rank). Returns the number of candidates. other_cells: only triangles of molecules
-  // other than i's (bins holding i's cell alone are skipped).
+  // closest to i (-1 for a corner not on this rank). Returns the number of candidates.
+  // other_cells: only triangles of molecules other than i's (bins holding i's cell alone are
+  // skipped).
   void bin(double cutoff);
   int near(int i, bool other_cells = false);
   // the owned atoms of groupbit in the order of this step's bins (loop over them in this order)
@@ -69,12 +70,11 @@ class BloodlbSurface : protected Pointers {
   // stored by atom IDs and triangle index, the corners at their images closest to the point.
   // They are searched afresh only when a triangle not listed may have come within the cutoff:
   // the bound is ||F^-1|| (cutoff + 2 D) <= cutoff + skin, F the box's deformation since then
-  // and D the largest displacement of a point or membrane atom (any rank) relative to it (see
-  // slack()). A re-neighbouring maps them to the new local indices; points
-  // that came from another rank are searched there and then (with the reach the bound has used
-  // up added). Lists ordered by the points' local indices, each in ascending triangle index:
-  // the sums are those of lists made every step, bit for bit. Call after check_edges. True if
-  // made afresh.
+  // and 2 D the range of the points' and membrane atoms' displacements (any rank) relative to
+  // it (see slack()). A re-neighbouring maps them to the new local indices; points that came
+  // from another rank are searched there and then (with the reach the bound has used up added).
+  // Lists ordered by the points' local indices, each in ascending triangle index: the sums are
+  // those of lists made every step, bit for bit. Call after check_edges. True if made afresh.
   bool refresh(double cutoff, double skin, int groupbit, bool other_cells);
   void invalidate() { list_build_ = -1; }    // made afresh at the next refresh
   int list_points() const { return (int) lpt_.size(); }
