@@ -33,7 +33,7 @@ constexpr double RESTART_MAGIC = 4.2433e9;    // ends this style's coefficients 
 }
 
 DihedralBloodlbBending::DihedralBloodlbBending(LAMMPS *lmp) :
-    Dihedral(lmp), kc(nullptr), kb(nullptr), theta0fix(nullptr), theta0set(nullptr), cs0_build_(-1)
+    Dihedral(lmp), kc(nullptr), kb(nullptr), theta0fix(nullptr), theta0set(nullptr), law(nullptr), cs0_build_(-1)
 {
   writedata = 1;
 }
@@ -46,6 +46,7 @@ DihedralBloodlbBending::~DihedralBloodlbBending()
     memory->destroy(kb);
     memory->destroy(theta0fix);
     memory->destroy(theta0set);
+    memory->destroy(law);
   }
 }
 
@@ -57,6 +58,7 @@ void DihedralBloodlbBending::allocate()
   memory->create(kb, n + 1, "dihedral:kb");
   memory->create(theta0fix, n + 1, "dihedral:theta0fix");
   memory->create(theta0set, n + 1, "dihedral:theta0set");
+  memory->create(law, n + 1, "dihedral:law");
   memory->create(setflag, n + 1, "dihedral:setflag");
   for (int i = 1; i <= n; i++) setflag[i] = 0;
 }
@@ -68,19 +70,21 @@ void DihedralBloodlbBending::settings(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   dihedral_coeff N kc K [theta0 DEGREES | sphere | reference]
+   dihedral_coeff N kc K [theta0 DEGREES | sphere | reference] [law cos | tan]
 ------------------------------------------------------------------------- */
 
 void DihedralBloodlbBending::coeff(int narg, char **arg)
 {
   if (narg < 3)
-    error->all(FLERR, "Dihedral bloodlb/bending: expected 'dihedral_coeff N kc K [theta0 DEG|sphere|reference]'");
+    error->all(FLERR, "Dihedral bloodlb/bending: expected 'dihedral_coeff N kc K [theta0 DEG|sphere|reference] "
+                      "[law cos|tan]'");
   if (!allocated) allocate();
   int ilo, ihi;
   utils::bounds(FLERR, arg[0], 1, atom->ndihedraltypes, ilo, ihi, error);
 
   double k = -1.0, th = 0.0;
   int thset = REFERENCE;    // the default spontaneous angles (doc: Default)
+  int lw = (int) mb::BendingLaw::cosine;
   using namespace bloodlb_args;
   Parser p(error, "Dihedral bloodlb/bending");
   for (int iarg = 1; iarg < narg; iarg += 2) {
@@ -95,8 +99,10 @@ void DihedralBloodlbBending::coeff(int narg, char **arg)
       th = p.real(key, arg[iarg + 1], between(-180.0, 180.0, true, false), "degrees, sphere or reference");
       th *= MathConst::MY_PI / 180.0;
       thset = GIVEN;
-    } else
-      p.unknown(arg[iarg], {"kc", "theta0"});
+    } else if (key == "law")
+      lw = p.choice(key, arg[iarg + 1], {"cos", "tan"});
+    else
+      p.unknown(arg[iarg], {"kc", "theta0", "law"});
   }
   if (k < 0.0) p.fail("missing 'kc' (bending modulus)");
 
@@ -108,6 +114,7 @@ void DihedralBloodlbBending::coeff(int narg, char **arg)
     kb[i] = k_b;
     theta0fix[i] = th;
     theta0set[i] = thset;
+    law[i] = lw;
     setflag[i] = 1;
     count++;
   }
@@ -212,7 +219,7 @@ void DihedralBloodlbBending::compute(int eflag, int vflag)
     const int type = dihedrallist[n][4];
     double f1[3], f2[3], f3[3], f4[3];
     const double edihedral = mb::bending_cs(kb[type], cs0_[2 * n], cs0_[2 * n + 1], x[i1], x[i2],
-                                            x[i3], x[i4], f1, f2, f3, f4);
+                                            x[i3], x[i4], f1, f2, f3, f4, (mb::BendingLaw) law[type]);
 
     if (newton_bond || i1 < nlocal)
       for (int d = 0; d < 3; d++) f[i1][d] += f1[d];
@@ -237,7 +244,8 @@ void DihedralBloodlbBending::write_restart(FILE *fp)
   const int n = atom->ndihedraltypes;
   bloodlb_restart::write_coeffs(fp, RESTART_MAGIC, {{&kc[1], n * sizeof(double)},
                                                     {&theta0fix[1], n * sizeof(double)},
-                                                    {&theta0set[1], n * sizeof(int)}});
+                                                    {&theta0set[1], n * sizeof(int)},
+                                                    {&law[1], n * sizeof(int)}});
 }
 
 void DihedralBloodlbBending::read_restart(FILE *fp)
@@ -247,7 +255,8 @@ void DihedralBloodlbBending::read_restart(FILE *fp)
   bloodlb_restart::read_coeffs(error, world, comm->me, "Dihedral bloodlb/bending", fp,
                                RESTART_MAGIC, {{&kc[1], n * sizeof(double)},
                                                {&theta0fix[1], n * sizeof(double)},
-                                               {&theta0set[1], n * sizeof(int)}});
+                                               {&theta0set[1], n * sizeof(int)},
+                                               {&law[1], n * sizeof(int)}});
   for (int i = 1; i <= n; i++) {
     kb[i] = mb::bending_kb(kc[i]);
     setflag[i] = 1;
@@ -261,6 +270,7 @@ void DihedralBloodlbBending::write_data(FILE *fp)
     if (theta0set[i] == GIVEN) fprintf(fp, " theta0 %.17g", theta0fix[i] * 180.0 / MathConst::MY_PI);
     if (theta0set[i] == SPHERE) fprintf(fp, " theta0 sphere");
     if (theta0set[i] == REFERENCE) fprintf(fp, " theta0 reference");
+    if (law[i] == (int) mb::BendingLaw::tangent) fprintf(fp, " law tan");
     fprintf(fp, "\n");
   }
 }

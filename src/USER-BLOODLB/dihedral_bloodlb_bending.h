@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    BloodLB: dihedral_style bloodlb/bending -- membrane bending over each edge shared by two
-   triangles, U = k_b [1 - cos(theta - theta0)], k_b = 2 k_c / sqrt(3), theta0 the edge's own
-   rest angle. doc/dihedral_bloodlb_bending.rst.
+   triangles, U = k_b [1 - cos(theta - theta0)] (or the tangent law, core/membrane.h),
+   k_b = 2 k_c / sqrt(3), theta0 the edge's own rest angle. doc/dihedral_bloodlb_bending.rst.
 ------------------------------------------------------------------------- */
 
 #ifdef DIHEDRAL_CLASS
@@ -36,6 +36,7 @@ class DihedralBloodlbBending : public Dihedral {
   int *theta0set;    // REFERENCE: each edge's rest angle from x0; GIVEN: theta0fix;
                      // SPHERE: Fedosov's uniform angle for the cells' vertex count (init_style)
   enum { REFERENCE = 0, GIVEN = 1, SPHERE = 2 };
+  int *law;    // bloodlb::membrane::BendingLaw of each type (keyword law)
   // cos and sin of each dihedral-list entry's theta0, rebuilt with the list (and at every init)
   std::vector<double> cs0_;
   bigint cs0_build_;    // neighbor->ncalls of the list cs0_ was made for

@@ -322,6 +322,62 @@ TEST(Bending, AlgebraicFormMatchesAtan2)
   for (double v : f) EXPECT_EQ(v, 0.0);
 }
 
+// The tangent law (dihedral_coeff ... law tan): forces against finite differences of its energy
+// for random dihedrals and rest angles (deviations up to about 160 degrees), its energy against
+// the closed form 2 k_b tan^2(d/2) from atan2, the cosine law's small-angle limit k_b d^2/2 to
+// O(d^4), and a restoring torque that grows monotonically towards a fold where the cosine law's
+// peaks at 90 degrees.
+TEST(Bending, TangentLaw)
+{
+  std::mt19937 g(17);
+  std::uniform_real_distribution<double> T0(-1.0, 1.0);
+  double worst = 0.0, werr = 0.0;
+  int n = 0;
+  for (int s = 0; s < 400; ++s) {
+    const Vec x = random_dihedral(g);
+    const double kb = 2.0, th0 = T0(g);
+    const double d = std::remainder(dihedral_theta(&x[0], &x[3], &x[6], &x[9]) - th0, 2.0 * PI);
+    if (std::fabs(d) > 2.8) continue;    // within 20 degrees of a fold: stiff, FD needs a smaller step
+    ++n;
+    Vec f(12);
+    const double E = bending(kb, th0, &x[0], &x[3], &x[6], &x[9], &f[0], &f[3], &f[6], &f[9],
+                             BendingLaw::tangent);
+    werr = std::max(werr, std::fabs(E - 2.0 * kb * std::pow(std::tan(0.5 * d), 2)) / (kb + E));
+    Energy U = [&](const Vec &y) {
+      double a[3], b[3], c[3], e[3];
+      return bending(kb, th0, &y[0], &y[3], &y[6], &y[9], a, b, c, e, BendingLaw::tangent);
+    };
+    worst = std::max(worst, fd_error(U, x, f, 1e-7));
+  }
+  report("bending tangent: forces vs FD (max rel err)", worst);
+  report("bending tangent: energy vs 2 kb tan^2(d/2)", werr);
+  EXPECT_GT(n, 300);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(werr, 1e-12);
+  // same Helfrich limit as the cosine law: U_tan - U_cos = kb d^4 / 8 + O(d^6)
+  for (double d : {1e-3, 1e-2, 0.1}) {
+    double Ut, dUt, Uc, dUc;
+    bending_law(BendingLaw::tangent, 1.0, std::cos(d), std::sin(d), Ut, dUt);
+    bending_law(BendingLaw::cosine, 1.0, std::cos(d), std::sin(d), Uc, dUc);
+    EXPECT_NEAR((Ut - Uc) / std::pow(d, 4), 1.0 / 8.0, 0.05) << "d " << d;
+    EXPECT_NEAR(Ut / (0.5 * d * d), 1.0, d * d) << "d " << d;
+  }
+  // torque: the cosine law's falls beyond 90 degrees, the tangent law's keeps growing
+  double prev = 0.0;
+  for (int k = 1; k <= 35; ++k) {
+    const double d = k * 5.0 * PI / 180.0;
+    double U, dU, Uc, dUc;
+    bending_law(BendingLaw::tangent, 1.0, std::cos(d), std::sin(d), U, dU);
+    bending_law(BendingLaw::cosine, 1.0, std::cos(d), std::sin(d), Uc, dUc);
+    EXPECT_GT(dU, prev) << "d " << d;
+    EXPECT_GE(dU, dUc) << "d " << d;
+    prev = dU;
+  }
+  double U, dU;
+  bending_law(BendingLaw::tangent, 1.0, -1.0, 0.0, U, dU);    // folded flat: finite
+  EXPECT_TRUE(std::isfinite(U) && std::isfinite(dU));
+}
+
 // power(l, m) is l^m: exact products for the integer exponents, pow otherwise
 TEST(Bond, PowerMatchesPow)
 {

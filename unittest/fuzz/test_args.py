@@ -145,6 +145,7 @@ STYLES = [
     ("dihedral_coeff bloodlb/bending", MEMBRANE_SCENE, "dihedral_coeff 1", [
         ("kc", [("2.4e-4", "nonneg", "kc")]),
         ("theta0", [("6.27", "deg", "theta0")]),
+        ("law", [("tan", "word", "law")]),
     ], {"kc"}, "dihedral_coeff 1"),
 ]
 

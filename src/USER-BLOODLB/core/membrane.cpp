@@ -1,6 +1,7 @@
 #include "membrane.h"
 #include "vec3.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bloodlb {
@@ -258,9 +259,23 @@ double dihedral_theta_gradient(const double xi[3], const double xj[3], const dou
   return std::atan2(S, C);
 }
 
+void bending_law(BendingLaw law, double k_b, double cos_d, double sin_d, double &U, double &dU)
+{
+  if (law == BendingLaw::cosine) {
+    U = k_b * (1.0 - cos_d);
+    dU = k_b * sin_d;
+    return;
+  }
+  // 1 + cos d = 0 only for an edge folded flat onto itself; the floor keeps U and dU finite
+  // there (a fold the run's checks report) instead of dividing by zero
+  const double p = std::max(1.0 + cos_d, 1e-12);
+  U = 2.0 * k_b * (1.0 - cos_d) / p;
+  dU = 4.0 * k_b * sin_d / (p * p);
+}
+
 double bending_cs(double k_b, double cos0, double sin0, const double xi[3], const double xj[3],
                   const double xk[3], const double xl[3], double fi[3], double fj[3],
-                  double fk[3], double fl[3])
+                  double fk[3], double fl[3], BendingLaw law)
 {
   double nA[3], nB[3], e[3], C, S;
   dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
@@ -269,21 +284,23 @@ double bending_cs(double k_b, double cos0, double sin0, const double xi[3], cons
   const double r = std::sqrt(C * C + S * S);
   const double c = r > 0.0 ? C / r : 1.0, s = r > 0.0 ? S / r : 0.0;
   const double sin_d = s * cos0 - c * sin0, cos_d = c * cos0 + s * sin0;
-  const double f = -k_b * sin_d;
+  double U, dU;
+  bending_law(law, k_b, cos_d, sin_d, U, dU);
+  const double f = -dU;
   for (int d = 0; d < 3; ++d) {
     fi[d] *= f;
     fj[d] *= f;
     fk[d] *= f;
     fl[d] *= f;
   }
-  return k_b * (1.0 - cos_d);
+  return U;
 }
 
 double bending(double k_b, double theta0, const double xi[3], const double xj[3],
                const double xk[3], const double xl[3], double fi[3], double fj[3],
-               double fk[3], double fl[3])
+               double fk[3], double fl[3], BendingLaw law)
 {
-  return bending_cs(k_b, std::cos(theta0), std::sin(theta0), xi, xj, xk, xl, fi, fj, fk, fl);
+  return bending_cs(k_b, std::cos(theta0), std::sin(theta0), xi, xj, xk, xl, fi, fj, fk, fl, law);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -90,8 +90,14 @@ void area_volume_forces(const AreaVolumeCoeff &c, const double x1[3], const doub
                         const double x3[3], double f1[3], double f2[3], double f3[3]);
 
 // ---------------------------------------------------------------------------------------------
-// Bending over the edge j-k shared by triangles (i,j,k) and (k,j,l):
-//   U = k_b [1 - cos(theta - theta0)]
+// Bending over the edge j-k shared by triangles (i,j,k) and (k,j,l), with d = theta - theta0:
+//   cosine (Fedosov):  U = k_b [1 - cos d]
+//   tangent:           U = 2 k_b tan^2(d/2) = 2 k_b (1 - cos d) / (1 + cos d)
+// Both are k_b d^2 / 2 + O(d^4), so they have the same Helfrich limit (bending_kb); the
+// cosine's restoring torque k_b sin d peaks at d = 90 degrees and vanishes at 180, so an edge
+// creased past 90 degrees folds over freely, while the tangent's, 4 k_b sin d / (1 + cos d)^2,
+// grows without bound towards a fold (doc/dihedral_bloodlb_bending.rst).
+enum class BendingLaw { cosine = 0, tangent = 1 };
 double dihedral_theta(const double xi[3], const double xj[3], const double xk[3],
                       const double xl[3]);
 // theta and its gradient; zero gradient if either triangle is degenerate.
@@ -100,12 +106,14 @@ double dihedral_theta_gradient(const double xi[3], const double xj[3], const dou
                                double gl[3]);
 double bending(double k_b, double theta0, const double xi[3], const double xj[3],
                const double xk[3], const double xl[3], double fi[3], double fj[3],
-               double fk[3], double fl[3]);
+               double fk[3], double fl[3], BendingLaw law = BendingLaw::cosine);
 // The same energy and forces from cos(theta0) and sin(theta0), with theta's cosine and sine
 // taken from the normals (no transcendental call): what the style evaluates per dihedral.
 double bending_cs(double k_b, double cos0, double sin0, const double xi[3], const double xj[3],
                   const double xk[3], const double xl[3], double fi[3], double fj[3],
-                  double fk[3], double fl[3]);
+                  double fk[3], double fl[3], BendingLaw law = BendingLaw::cosine);
+// The law's energy and dU/dd from cos d and sin d.
+void bending_law(BendingLaw law, double k_b, double cos_d, double sin_d, double &U, double &dU);
 // cos(theta), sin(theta) of a dihedral (1, 0 if degenerate, where dihedral_theta gives 0)
 void dihedral_cos_sin(const double xi[3], const double xj[3], const double xk[3],
                       const double xl[3], double &c, double &s);
