@@ -305,11 +305,14 @@ void FixBloodlbCell::check_cells()
   const char *fix_it = "reduce the timestep, the shear rate (capillary number) or the load, or "
                        "raise the membrane moduli (mu0, kd, kc; kv for the volume)";
   // cells in flow fold slowly where their vertices are held to the kernel-filtered fluid
-  // velocity, whatever the timestep (doc/cells_validation.rst): friction coupling comes first
+  // velocity, and crowded cells where a crease passes the cosine bending law's peak torque,
+  // whatever the timestep (doc/cells_validation.rst, doc/blood_scene.rst): those two first
   const char *fold_fix = "in flow, coupling the vertices by friction (fix bloodlb/ibm drag auto) stops "
-                         "the slow fold of vertices held to the fluid (doc/cells_validation.rst); "
-                         "otherwise lower the shear rate (capillary number) or the load, raise the "
-                         "membrane moduli (kd, kc, mu0), or reduce the timestep";
+                         "the slow fold of vertices held to the fluid, and the tangent bending law "
+                         "(dihedral_coeff ... law tan) holds the creases of crowded cells short of a "
+                         "fold (doc/cells_validation.rst, doc/blood_scene.rst); otherwise lower the "
+                         "shear rate (capillary number) or the load, raise the membrane moduli (kd, kc, "
+                         "mu0), or reduce the timestep";
   if (vlimit_ > 0.0) {
     int worst = 0;
     double dev = 0.0;
