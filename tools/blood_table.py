@@ -56,7 +56,8 @@ MESH_VERTICES = {4: 162, 8: 642}      # rbc_mesh --n: vertices (10 n^2 + 2)
 # bloodlb/contrast, default the paper's 5; 1 for none), lam_every (its indicator update interval,
 # default 1), contact_range (um, the contact's decay length; default the fix's: dx), law (the
 # bending law of dihedral_style bloodlb/bending, default tan: Fedosov's cos lets the crowded
-# scene's mesh-scale creases fold, doc/blood_scene.rst).
+# scene's mesh-scale creases fold, doc/blood_scene.rst), drag (fix bloodlb/ibm's drag keyword,
+# default none).
 SETTINGS = {
     "tiny": dict(box=(33, 33, 33), box_np=(12, 12, 12), dx=0.5, n=4, re_p=0.5, tau=1.0, nps=300,
                  strains=0.3, skip=0.1, blocks=8, frame_strain=0.005, restart_strain=0.1,
@@ -257,7 +258,7 @@ def run_segment(scene, d, a, progress, name):
         var["g21"] = scene.get("g21", 0)
         st = scene["setting"]
         var.update(stencil=st.get("stencil", 2), lam=st.get("lam", 5.0), lam_every=st.get("lam_every", 1),
-                   crange=st.get("contact_range", 0), law=st.get("law", "tan"))
+                   crange=st.get("contact_range", 0), law=st.get("law", "tan"), drag=st.get("drag", "none"))
         inp = os.path.join(EXAMPLE, "in.blood_shear")
     else:
         inp = os.path.join(EXAMPLE, "in.np_plasma")
