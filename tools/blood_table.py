@@ -62,8 +62,8 @@ SETTINGS = {
     "tiny": dict(box=(33, 33, 33), box_np=(12, 12, 12), dx=0.5, n=4, re_p=0.5, tau=1.0, nps=300,
                  strains=0.3, skip=0.1, blocks=8, frame_strain=0.005, restart_strain=0.1,
                  rates="reduced"),
-    # the demo's: 10 strains, lambda = 5 (at this mesh and Re_p a cell inverts a triangle near strain
-    # 12.6; doc/blood_scene.rst, "Why 10 strains")
+    # the demo's: 10 strains, lambda = 5 (with the default bending law tan it has run 40 strains on
+    # packing seeds 1 and 2; doc/blood_scene.rst, "Why runs stopped near 10 strains")
     "reduced": dict(box=(33, 33, 33), box_np=(16, 16, 16), dx=0.5, n=4, re_p=0.5, tau=1.0,
                     nps=1000, strains=10.0, skip=2.0, blocks=5, frame_strain=0.05,
                     restart_strain=1.0, rates="reduced", lam=5.0, lam_every=1),

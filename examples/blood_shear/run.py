@@ -9,8 +9,9 @@ LAMMPS's timer split, the planner's predicted split), and writes the six non-aff
 components against strain (log-log) and one g21 image.
 
 The paper fits its long-time tensor after 100 of ~1000 strains in a 42.7 um box at 0.33 um with
-613-vertex cells and lambda = 5; this demo runs --strains (default 10; a cell of this scene
-inverts a triangle near strain 12.6, doc/blood_scene.rst) and fits lags of under one strain: a
+613-vertex cells and lambda = 5; this demo runs --strains (default 10; with the tangent bending
+law of in.blood_shear the scene has run 40 strains on two packings, with the cosine law it
+stopped after 6.7-12.6, doc/blood_scene.rst) and fits lags of under one strain: a
 short-time tensor, not the paper's long-time one (doc/blood_scene.rst says by how much they
 differ). Rerunning continues an interrupted run and reprints a finished one (--fresh starts
 over).
