@@ -15,8 +15,8 @@ xu yu zu), unwrapped. Per frame and cell:
   minA     the smallest triangle area over its rest area
   cos      the smallest cosine between a triangle's normal and its three vertices' summed
            normals (fix bloodlb/cell stops the run below 0)
-Prints, at every --every-strain, the worst cell's values and the number of cells creased beyond
-90 degrees; with --csv, every frame's worst values. quality() is the function the tests use."""
+Prints, at every --every-strain, the worst cell's values and the number of cells with an edge
+sharper than 90 degrees; with --csv, every frame's worst values and medians over cells. quality() is the function the tests use."""
 import argparse
 import os
 import sys
@@ -122,21 +122,22 @@ def main(argv=None):
     q = quality(x0, mol, tri, dih, X)
     t = steps * a.strain_per_step if a.strain_per_step else steps.astype(float)
     unit = "strain" if a.strain_per_step else "step"
-    print(f"{unit:>8} {'crease':>7} {'cell':>4} {'>90':>4} {'minA':>6} {'cos':>7} {'cell':>4}")
+    print(f"{unit:>8} {'crease':>7} {'cell':>4} {'sharp':>6} {'>90':>4} {'minA':>6} {'cos':>7} {'cell':>4}")
     nxt = t[0]
     for k in range(len(t)):
         if t[k] + 1e-9 < nxt and k != len(t) - 1:
             continue
         nxt = t[k] + a.every_strain
-        cr, mi, co = q["crease"][k], q["minA"][k], q["cos"][k]
-        print(f"{t[k]:8.3f} {cr.max():7.1f} {q['cells'][cr.argmax()]:4d} {int((cr > 90).sum()):4d} "
+        cr, sh, mi, co = q["crease"][k], q["sharp"][k], q["minA"][k], q["cos"][k]
+        print(f"{t[k]:8.3f} {cr.max():7.1f} {q['cells'][cr.argmax()]:4d} {sh.max():6.1f} {int((sh > 90).sum()):4d} "
               f"{mi.min():6.3f} {co.min():7.3f} {q['cells'][co.argmin()]:4d}")
     if a.csv:
         with open(a.csv, "w") as f:
-            f.write(f"{unit},crease_max,cells_over_90,crease_median,minA,cos_min\n")
+            f.write(f"{unit},crease_max,crease_median,sharp_max,sharp_median,cells_sharp_over_90,minA,cos_min\n")
             for k in range(len(t)):
-                f.write(f"{t[k]:.6g},{q['crease'][k].max():.4g},{int((q['crease'][k] > 90).sum())},"
-                        f"{np.median(q['crease'][k]):.4g},{q['minA'][k].min():.4g},{q['cos'][k].min():.4g}\n")
+                f.write(f"{t[k]:.6g},{q['crease'][k].max():.4g},{np.median(q['crease'][k]):.4g},"
+                        f"{q['sharp'][k].max():.4g},{np.median(q['sharp'][k]):.4g},{int((q['sharp'][k] > 90).sum())},"
+                        f"{q['minA'][k].min():.4g},{q['cos'][k].min():.4g}\n")
     return q
 
 
