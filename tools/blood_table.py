@@ -480,6 +480,8 @@ def parser():
     ap.add_argument("--rbc-mesh", default=os.path.join(TOP, "build", "rbc_mesh"))
     ap.add_argument("--np", type=int, default=2, help="MPI ranks per row")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--g21", type=int, default=0, help="steps between dumps of the cells' and NPs' positions "
+                    "(dump.cells, dump.g21np: tools/g21.py, tools/membrane_quality.py); 0 for none")
     ap.add_argument("--no-restart", dest="restart", action="store_false", help="write no restart files")
     ap.add_argument("--keep-restarts", action="store_true", help="keep a finished row's restart files")
     ap.add_argument("--progress-every", type=float, default=10.0, help="seconds between progress lines")
@@ -516,7 +518,7 @@ def main(argv=None):
     for i, row in enumerate(rows):
         progress.left = sum(pred[i + 1:])
         try:
-            r = run_row(row, s, a, progress, seed=a.seed)
+            r = run_row(row, s, a, progress, seed=a.seed, g21=a.g21)
         except RowError as e:
             raise SystemExit(f"blood_table: {e}") from None
         if r["predicted_core_hours"] > 0 and r["segments"]:
