@@ -54,13 +54,16 @@ MESH_VERTICES = {4: 162, 8: 642}      # rbc_mesh --n: vertices (10 n^2 + 2)
 # the set of python/bloodlb_rates.json measured at that resolution (tools/blood_rates.py);
 # optional: stencil (IB kernel of fix bloodlb/ibm, default 2), lam (viscosity ratio applied by fix
 # bloodlb/contrast, default the paper's 5; 1 for none), lam_every (its indicator update interval,
-# default 1), contact_range (um, the contact's decay length; default the fix's: dx).
+# default 1), contact_range (um, the contact's decay length; default the fix's: dx), law (the
+# bending law of dihedral_style bloodlb/bending, default tan: Fedosov's cos lets the crowded
+# scene's mesh-scale creases fold, doc/blood_scene.rst), drag (fix bloodlb/ibm's drag keyword,
+# default none).
 SETTINGS = {
     "tiny": dict(box=(33, 33, 33), box_np=(12, 12, 12), dx=0.5, n=4, re_p=0.5, tau=1.0, nps=300,
                  strains=0.3, skip=0.1, blocks=8, frame_strain=0.005, restart_strain=0.1,
                  rates="reduced"),
-    # the demo's: 10 strains, lambda = 5 (at this mesh and Re_p a cell inverts a triangle near strain
-    # 12.6; doc/blood_scene.rst, "Why 10 strains")
+    # the demo's: 10 strains, lambda = 5 (with the default bending law tan it has run 40 strains on
+    # packing seeds 1 and 2; doc/blood_scene.rst, "Why runs stopped near 10 strains")
     "reduced": dict(box=(33, 33, 33), box_np=(16, 16, 16), dx=0.5, n=4, re_p=0.5, tau=1.0,
                     nps=1000, strains=10.0, skip=2.0, blocks=5, frame_strain=0.05,
                     restart_strain=1.0, rates="reduced", lam=5.0, lam_every=1),
@@ -255,7 +258,7 @@ def run_segment(scene, d, a, progress, name):
         var["g21"] = scene.get("g21", 0)
         st = scene["setting"]
         var.update(stencil=st.get("stencil", 2), lam=st.get("lam", 5.0), lam_every=st.get("lam_every", 1),
-                   crange=st.get("contact_range", 0))
+                   crange=st.get("contact_range", 0), law=st.get("law", "tan"), drag=st.get("drag", "none"))
         inp = os.path.join(EXAMPLE, "in.blood_shear")
     else:
         inp = os.path.join(EXAMPLE, "in.np_plasma")
@@ -477,6 +480,8 @@ def parser():
     ap.add_argument("--rbc-mesh", default=os.path.join(TOP, "build", "rbc_mesh"))
     ap.add_argument("--np", type=int, default=2, help="MPI ranks per row")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--g21", type=int, default=0, help="steps between dumps of the cells' and NPs' positions "
+                    "(dump.cells, dump.g21np: tools/g21.py, tools/membrane_quality.py); 0 for none")
     ap.add_argument("--no-restart", dest="restart", action="store_false", help="write no restart files")
     ap.add_argument("--keep-restarts", action="store_true", help="keep a finished row's restart files")
     ap.add_argument("--progress-every", type=float, default=10.0, help="seconds between progress lines")
@@ -513,7 +518,7 @@ def main(argv=None):
     for i, row in enumerate(rows):
         progress.left = sum(pred[i + 1:])
         try:
-            r = run_row(row, s, a, progress, seed=a.seed)
+            r = run_row(row, s, a, progress, seed=a.seed, g21=a.g21)
         except RowError as e:
             raise SystemExit(f"blood_table: {e}") from None
         if r["predicted_core_hours"] > 0 and r["segments"]:
