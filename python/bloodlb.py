@@ -169,11 +169,34 @@ def write_atoms_data(path, n, L, seed, title="particles"):
     """n atoms uniform in a cube of side L from a data file, so that atom IDs do not depend on the
     processor grid (create_atoms random numbers them rank by rank)."""
     x = np.random.default_rng(seed).uniform(0, L, size=(n, 3))
+    write_particles(path, x, (L, L, L), 0, title)
+
+
+def write_particles(path, pos, n, tilt=0, title="particles"):
+    """A data file (atom_style atomic, one type of mass 1) of the points pos in the box [0, n)
+    with the xy tilt."""
     with open(path, "w") as f:
-        f.write(f"{title}\n\n{n} atoms\n1 atom types\n\n0 {L} xlo xhi\n0 {L} ylo yhi\n"
-                f"0 {L} zlo zhi\n0 0 0 xy xz yz\n\nMasses\n\n1 1.0\n\nAtoms # atomic\n\n")
-        for i, r in enumerate(x):
+        f.write(f"{title}\n\n{len(pos)} atoms\n1 atom types\n\n0 {n[0]} xlo xhi\n0 {n[1]} ylo yhi\n"
+                f"0 {n[2]} zlo zhi\n{tilt} 0 0 xy xz yz\n\nMasses\n\n1 1.0\n\nAtoms # atomic\n\n")
+        for i, r in enumerate(pos):
             f.write(f"{i + 1} 1 {r[0]!r} {r[1]!r} {r[2]!r}\n")
+
+
+def kernel_weights(stencil, s):
+    """A reference of the immersed-boundary kernels independent of the package's C++: the first
+    node and the weights along one axis at node coordinate s (nodes at integer s), for stencil
+    "2" (linear) or "4" (Peskin's 4-point)."""
+    if stencil == "2":
+        i0 = int(np.floor(s))
+        t = s - i0
+        return i0, [1 - t, t]
+    i0 = int(np.floor(s)) - 1
+    out = []
+    for i in range(i0, i0 + 4):
+        r = abs(s - i)
+        out.append((3 - 2 * r + np.sqrt(1 + 4 * r - 4 * r * r)) / 8 if r <= 1 else
+                   (5 - 2 * r - np.sqrt(-7 + 12 * r - 4 * r * r)) / 8)
+    return i0, out
 
 
 def parse_args(*extra):

@@ -12,7 +12,7 @@ interpolated here from the velocity field the fluid writes after the first step 
 geometry of the images, independently of the package's halo field."""
 import numpy as np
 
-from lbtest import Checks, parse_args, read_dump, read_vti, run_lammps
+from lbtest import Checks, kernel_weights, parse_args, read_dump, read_vti, run_lammps, write_particles
 
 a = parse_args()
 ck = Checks()
@@ -32,33 +32,13 @@ pos[-1] = [0.15, 0.2, 0.25]
 pos[-2] = [NX - 0.3, NY - 0.2, NZ - 0.3]
 pos[:, 0] += TILT * pos[:, 1] / NY    # inside the tilted cell
 N = len(pos)
-with open(f"{a.workdir}/atoms.data", "w") as f:
-    f.write(f"particles\n\n{N} atoms\n1 atom types\n\n0 {NX} xlo xhi\n0 {NY} ylo yhi\n0 {NZ} zlo zhi\n"
-            f"{TILT} 0 0 xy xz yz\n\nMasses\n\n1 1.0\n\nAtoms # atomic\n\n")
-    for i, r in enumerate(pos):
-        f.write(f"{i + 1} 1 {r[0]!r} {r[1]!r} {r[2]!r}\n")
-
-
-def weights(stencil, s):
-    """First node and weights along one axis at node coordinate s (nodes at integer s)."""
-    if stencil == "2":
-        i0 = int(np.floor(s))
-        t = s - i0
-        return i0, [1 - t, t]
-    # Peskin's 4-point kernel
-    i0 = int(np.floor(s)) - 1
-    out = []
-    for i in range(i0, i0 + 4):
-        r = abs(s - i)
-        out.append((3 - 2 * r + np.sqrt(1 + 4 * r - 4 * r * r)) / 8 if r <= 1 else
-                   (5 - 2 * r - np.sqrt(-7 + 12 * r - 4 * r * r)) / 8)
-    return i0, out
+write_particles(f"{a.workdir}/atoms.data", pos, (NX, NY, NZ), TILT)
 
 
 def interpolate(u, p, stencil, tilt, U):
     n_off, s_off = int(np.floor(tilt)), tilt - np.floor(tilt)
     s = p - 0.5    # node i at (i + 1/2) dx
-    (ix, wx), (iy, wy), (iz, wz) = (weights(stencil, v) for v in s)
+    (ix, wx), (iy, wy), (iz, wz) = (kernel_weights(stencil, v) for v in s)
     out = np.zeros(3)
     for a_, w1 in enumerate(wx):
         for b_, w2 in enumerate(wy):
