@@ -165,12 +165,23 @@ namespace {
 const double COVER = 0.5774;    // > 1/sqrt(3)
 }
 
+double BloodlbSurface::ghost_cutoff() const
+{
+  return force->pair ? std::max(force->pair->cutforce + neighbor->skin, comm->cutghostuser) : comm->cutghostuser;
+}
+
+// the largest search skin check_cutoff(cut, .) accepts (its two conditions on the search skin)
+double BloodlbSurface::search_skin_room(double cut) const
+{
+  const double rc = cut - lmax - neighbor->skin;
+  return std::min(ghost_cutoff() - (rc + COVER * lmax + neighbor->skin), 0.5 * min_width() - cut);
+}
+
 void BloodlbSurface::check_cutoff(double cut, double search_skin)
 {
   const double skin = neighbor->skin;
   const std::string what = cutname_ + " + lmax + skin";
-  const double cutghost = force->pair ? std::max(force->pair->cutforce + skin, comm->cutghostuser)
-                                      : comm->cutghostuser;
+  const double cutghost = ghost_cutoff();
   if (cut > cutghost)
     error->all(FLERR, "{}: {} = {:.6g} exceeds the ghost atom cutoff {:.6g}: use comm_modify cutoff {:.6g} or "
                       "larger", who_, what, cut, cutghost, cut);

@@ -45,6 +45,9 @@ class BloodlbSurface : protected Pointers {
   // the reach of the search until the next re-neighbouring, cut = cutoff + lmax + skin, against
   // the ghost cutoff, and cut + search_skin (refresh's) against the box width
   void check_cutoff(double cut, double search_skin);
+  // the largest search skin check_cutoff(cut, .) accepts
+  double search_skin_room(double cut) const;
+  double ghost_cutoff() const;
   // the search assumes no edge is longer than lmax: check the triangles of owned atoms, and
   // set ledge, the longest edge of any triangle now (over all ranks)
   void check_edges();

@@ -180,16 +180,18 @@ void FixBloodlbMorse::init()
   // the lists last is set by how far the flow moves NPs and vertices relative to each other per
   // step, which scales with the lattice, not with r0 (doc/benchmarks.rst, Cells); r0/2 without
   // a fluid
+  // a (small) box or ghost cutoff that has no room for it gets as much as fits, at least r0/2
+  const double cut = morse_.r0 + surf_->lmax + neighbor->skin;
   skin_ = skin_user_;
   if (skin_ < 0.0) {
     skin_ = SKIN_DEFAULT * morse_.r0;
     for (int k = 0; k < modify->nfix; ++k)
       if (strcmp(modify->fix[k]->style, "bloodlb/fluid") == 0) {
-        skin_ = SKIN_DEFAULT * dynamic_cast<FixBloodlbFluid *>(modify->fix[k])->units().dx;
+        const double dx = dynamic_cast<FixBloodlbFluid *>(modify->fix[k])->units().dx;
+        skin_ = std::max(skin_, std::min(SKIN_DEFAULT * dx, 0.9 * surf_->search_skin_room(cut)));
         break;
       }
   }
-  const double cut = morse_.r0 + surf_->lmax + neighbor->skin;
   surf_->check_cutoff(cut, skin_);
 }
 
