@@ -199,6 +199,29 @@ def kernel_weights(stencil, s):
     return i0, out
 
 
+def sheared_stencil(p, stencil, n, tilt):
+    """The nodes of point p's kernel stencil in a periodic box of n nodes (node i at (i + 1/2) dx)
+    whose y boundary is sheared by the xy tilt: yields (k, j, w, xs, side), w the kernel weight,
+    xs the (x node, weight) pairs that make the node's value (one node inside the box; beyond y
+    the image row, x + tilt below and x - tilt above, between two nodes) and side -1 below, +1
+    above, 0 inside. An independent reference of the package's halo geometry for the tests."""
+    n_off, s_off = int(np.floor(tilt)), tilt - np.floor(tilt)
+    s = np.asarray(p) - 0.5
+    (ix, wx), (iy, wy), (iz, wz) = (kernel_weights(stencil, v) for v in s)
+    for a_, w1 in enumerate(wx):
+        for b_, w2 in enumerate(wy):
+            for c_, w3 in enumerate(wz):
+                i, j, k, w = ix + a_, iy + b_, (iz + c_) % n[2], w1 * w2 * w3
+                if 0 <= j < n[1]:
+                    yield k, j, w, ((i % n[0], 1.0),), 0
+                    continue
+                if j < 0:
+                    j, at, wa, side = j + n[1], i + n_off, 1 - s_off, -1
+                else:
+                    j, at, wa, side = j - n[1], i - n_off - 1, s_off, 1
+                yield k, j, w, ((at % n[0], wa), ((at + 1) % n[0], 1 - wa)), side
+
+
 def parse_args(*extra):
     """--lmp and --workdir (created), plus (flag, help) pairs of other required paths; paths are
     made absolute."""

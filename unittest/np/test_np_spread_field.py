@@ -12,7 +12,7 @@ images alone, independently of the package's halo field, reduce and per-node for
 in chunks of the sweep's vector width: a misplaced, missing or doubled node force shows)."""
 import numpy as np
 
-from lbtest import Checks, kernel_weights, parse_args, read_vti, run_lammps, write_particles
+from lbtest import Checks, parse_args, read_vti, run_lammps, sheared_stencil, write_particles
 
 a = parse_args()
 ck = Checks()
@@ -39,24 +39,10 @@ write_particles(f"{a.workdir}/atoms.data", pos, (NX, NY, NZ), TILT)
 
 def reference(stencil):
     field = np.zeros((NZ, NY, NX, 3))
-    n_off, s_off = int(np.floor(TILT)), TILT - np.floor(TILT)
     for p, F in zip(pos, force):
-        s = p - 0.5    # node i at (i + 1/2) dx
-        (ix, wx), (iy, wy), (iz, wz) = (kernel_weights(stencil, v) for v in s)
-        for a_, w1 in enumerate(wx):
-            for b_, w2 in enumerate(wy):
-                for c_, w3 in enumerate(wz):
-                    i, j, k, w = ix + a_, iy + b_, (iz + c_) % NZ, w1 * w2 * w3
-                    if 0 <= j < NY:
-                        field[k, j, i % NX] += w * F
-                        continue
-                    # beyond y: the image row, x + tilt below, x - tilt above, between two nodes
-                    if j < 0:
-                        j, at, wa = j + NY, i + n_off, 1 - s_off
-                    else:
-                        j, at, wa = j - NY, i - n_off - 1, s_off
-                    field[k, j, at % NX] += wa * w * F
-                    field[k, j, (at + 1) % NX] += (1 - wa) * w * F
+        for k, j, w, xs, _ in sheared_stencil(p, stencil, (NX, NY, NZ), TILT):
+            for i, wa in xs:
+                field[k, j, i] += wa * w * F
     return field
 
 

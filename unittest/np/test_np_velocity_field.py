@@ -12,7 +12,7 @@ interpolated here from the velocity field the fluid writes after the first step 
 geometry of the images, independently of the package's halo field."""
 import numpy as np
 
-from lbtest import Checks, kernel_weights, parse_args, read_dump, read_vti, run_lammps, write_particles
+from lbtest import Checks, parse_args, read_dump, read_vti, run_lammps, sheared_stencil, write_particles
 
 a = parse_args()
 ck = Checks()
@@ -36,24 +36,11 @@ write_particles(f"{a.workdir}/atoms.data", pos, (NX, NY, NZ), TILT)
 
 
 def interpolate(u, p, stencil, tilt, U):
-    n_off, s_off = int(np.floor(tilt)), tilt - np.floor(tilt)
-    s = p - 0.5    # node i at (i + 1/2) dx
-    (ix, wx), (iy, wy), (iz, wz) = (kernel_weights(stencil, v) for v in s)
     out = np.zeros(3)
-    for a_, w1 in enumerate(wx):
-        for b_, w2 in enumerate(wy):
-            for c_, w3 in enumerate(wz):
-                i, j, k, w = ix + a_, iy + b_, (iz + c_) % NZ, w1 * w2 * w3
-                if 0 <= j < NY:
-                    out += w * u[k, j, i % NX]
-                    continue
-                if j < 0:    # the image below: x + tilt, moving with -U
-                    j, at, wa, du = j + NY, i + n_off, 1 - s_off, -U
-                else:
-                    j, at, wa, du = j - NY, i - n_off - 1, s_off, U
-                v = wa * u[k, j, at % NX] + (1 - wa) * u[k, j, (at + 1) % NX]
-                v[0] += du
-                out += w * v
+    for k, j, w, xs, side in sheared_stencil(p, stencil, (NX, NY, NZ), tilt):
+        v = sum(wa * u[k, j, i] for i, wa in xs)
+        v[0] += side * U    # an image row moves with -U below, +U above
+        out += w * v
     return out
 
 
