@@ -62,9 +62,13 @@ def make_mesh(rbc_mesh, workdir, nv=162, seed=1):
     return mol
 
 
-def parameters(gdot, strains, nodes=(24, 20, 16), dx=0.8, re_p=0.1, nv=162, every_strain=0.05):
+def parameters(gdot, strains, nodes=(24, 20, 16), dx=0.8, re_p=0.1, nv=162, every_strain=0.05, box_um=None):
     """Lattice and LAMMPS values for shear rate gdot (1/s), `strains` strains, a box of `nodes`
-    lattice spacings dx (um): the planner's row at phi = 0 (the one cell is placed here)."""
+    lattice spacings dx (um): the planner's row at phi = 0 (the one cell is placed here).
+    box_um: the box's lengths in um instead (whole lattice spacings, nearest), so that a finer
+    lattice resolves the same scene rather than a smaller box."""
+    if box_um is not None:
+        nodes = tuple(int(round(L / dx)) for L in box_um)
     p = bpl.plan(gdot, 0.0, box=nodes, box_unit="dx", dx=dx, vertices=nv, re_p=re_p, strains=strains,
                  n_np=0)
     lm = p["lammps"]
@@ -75,16 +79,19 @@ def parameters(gdot, strains, nodes=(24, 20, 16), dx=0.8, re_p=0.1, nv=162, ever
                 steps_per_strain=p["steps_per_strain"])
 
 
-def run(lmp, workdir, mol, p, theta0="reference", lam=5.0, name="rbc", np_=1, vtk=None, timeout=None, drag="none"):
+def run(lmp, workdir, mol, p, theta0="reference", lam=5.0, name="rbc", np_=1, vtk=None, timeout=None, drag="none",
+        stencil="2", ibm_every=1):
     """Run the scene; returns the thermo columns and the dump's frames. vtk = (N, prefix) writes
-    the fluid's .vti and the membrane's .vtp every N steps. drag: fix bloodlb/ibm's keyword (none:
-    the vertices move with the fluid; auto: friction coupling, doc/fix_bloodlb_ibm.rst)."""
+    the fluid's .vti and the membrane's .vtp every N steps. drag, stencil, ibm_every: fix
+    bloodlb/ibm's keywords drag (none: the vertices move with the fluid; auto: friction coupling,
+    doc/fix_bloodlb_ibm.rst), stencil (the IB kernel) and every (the membrane update interval K)."""
     os.makedirs(workdir, exist_ok=True)
     inp = os.path.join(HERE, "in.rbc_shear")
     var = dict(mol=os.path.abspath(mol), nx=p["nodes"][0], ny=p["nodes"][1], nz=p["nodes"][2],
                dx=repr(p["dx"]), dt=repr(p["dt"]), visc=MU, rho=repr(p["rho"]), erate=repr(p["erate"]),
                steps=p["steps"], every=p["every"], dump=f"dump.{name}", theta0=theta0, lam=lam,
-               vtk=(f"vtk {vtk[0]} {vtk[1]}" if vtk else ""), drag=drag, **MEMBRANE)
+               vtk=(f"vtk {vtk[0]} {vtk[1]}" if vtk else ""), drag=drag, stencil=stencil,
+               ibm_every=ibm_every, **MEMBRANE)
     log = os.path.join(workdir, f"log.{name}")
     script = inp
     if vtk:    # the membrane's VTK beside the fluid's: one more dump, in a copy of the input
