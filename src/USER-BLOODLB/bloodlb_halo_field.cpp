@@ -754,7 +754,7 @@ void HaloField::x_rows_needed()
   }
 }
 
-void HaloField::fill_needed(double offset, double jump)
+void HaloField::ask_needed(double offset)
 {
   const int H = H_, Nx = n_[0];
   // the wrapped columns asked for are copies of the other x end of the same row
@@ -781,6 +781,31 @@ void HaloField::fill_needed(double offset, double jump)
   ask_face(2, 0.0);
   ask_face(1, offset);
   ask_x();
+}
+
+void HaloField::owned_needed(std::vector<int> &runs) const
+{
+  const int own_lo[3] = {dec_.lo(0), 0, 0}, own_hi[3] = {dec_.lo(0) + dec_.count(0), n_[1], n_[2]};
+  const std::size_t nb = need_.size() / 6;
+  for (std::size_t b = 0; b < nb; ++b) {
+    int l[3], h[3];
+    for (int d = 0; d < 3; ++d) {
+      l[d] = std::max(need_[6 * b + d], own_lo[d]);
+      h[d] = std::min(need_[6 * b + 3 + d], own_hi[d]);
+    }
+    if (l[0] >= h[0] || l[1] >= h[1] || l[2] >= h[2]) continue;
+    for (int k = l[2]; k < h[2]; ++k)
+      for (int j = l[1]; j < h[1]; ++j) runs.insert(runs.end(), {l[0], h[0], j, k});
+  }
+  // the rows of my segment the other x ranks asked for (in their own need_, not in mine)
+  if (dec_.P[0] > 1)
+    for (int q = 0; q < dec_.P[0]; ++q)
+      if (q != dec_.loc[0]) runs.insert(runs.end(), xasked_[q].begin(), xasked_[q].end());
+}
+
+void HaloField::fill_asked(double offset, double jump)
+{
+  const int H = H_, Nx = n_[0];
   x_rows_needed();
   face_needed(1, offset, jump);
   face_needed(2, 0.0, 0.0);
@@ -790,6 +815,12 @@ void HaloField::fill_needed(double offset, double jump)
     std::copy(row, row + 3 * H, row + 3 * Nx);
   }
   need_.clear();
+}
+
+void HaloField::fill_needed(double offset, double jump)
+{
+  ask_needed(offset);
+  fill_asked(offset, jump);
 }
 
 void HaloField::fill(double offset, double jump)

@@ -36,6 +36,8 @@ class HaloField {
   {
     return 3 * ((std::size_t) (i + XP_) + NX_ * ((std::size_t) (j + H_) + NY_ * (std::size_t) (k + H_)));
   }
+  // nodes between neighbours along d (the components of a node are 3 entries)
+  std::ptrdiff_t stride(int d) const { return d == 0 ? 1 : d == 1 ? (std::ptrdiff_t) NX_ : (std::ptrdiff_t) (NX_ * NY_); }
   // where the fluid sweep writes the interior velocities (Lattice::stream_collide)
   VelocityOut interior_output(double scale);
 
@@ -51,6 +53,14 @@ class HaloField {
   // points, not the lattice.
   void need(const coupling::AxisStencil &st);
   void fill_needed(double offset, double jump);
+  // fill_needed in its two halves, for a field whose owned nodes are set only where some rank
+  // needs them (the sweep then writes no velocity): ask_needed exchanges the requests;
+  // owned_needed appends the owned nodes needed here or asked for by another rank as
+  // (i0, i1, j, k) runs (global x, local j and k; runs may overlap), which the caller then sets;
+  // fill_asked sends and receives the rows as fill_needed does.
+  void ask_needed(double offset);
+  void owned_needed(std::vector<int> &runs) const;
+  void fill_asked(double offset, double jump);
   // The exact adjoint of fill with jump = 0: every halo entry is added to the interior entries
   // it would have been filled from, with the same weights, so the total over all ranks is
   // conserved to round-off. Only the owned nodes are defined afterwards.

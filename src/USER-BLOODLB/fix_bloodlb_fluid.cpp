@@ -62,7 +62,7 @@ FixBloodlbFluid::FixBloodlbFluid(LAMMPS *lmp, int narg, char **arg) :
     field_halo_(0)
 {
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = 9;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -252,8 +252,12 @@ void FixBloodlbFluid::parse(int narg, char **arg)
       p.need(iarg, narg, arg, 1, "Ma");
       mach_warn_ = p.real(key, arg[iarg + 1], positive());
       iarg += 2;
+    } else if (strcmp(key, "velocity") == 0) {
+      p.need(iarg, narg, arg, 1, "auto|sweep|points");
+      velocity_mode_ = (VelocityMode) p.choice(key, arg[iarg + 1], {"auto", "sweep", "points"});
+      iarg += 2;
     } else
-      p.unknown(key, {"viscosity", "density", "tau", "force", "init", "vtk", "mach", "precision"});
+      p.unknown(key, {"viscosity", "density", "tau", "force", "init", "vtk", "mach", "precision", "velocity"});
   }
   const bool mu_given = p.given("viscosity");
   if (mu_given && tau_given_) p.fail("give either 'viscosity' or 'tau', not both");
@@ -557,12 +561,29 @@ void FixBloodlbFluid::node_coords(const double *x, double s[3]) const
 
 // The sweep writes the interior of the velocity field while each node is in registers, so
 // tracers cost the fluid no second pass over the populations; a setup (new run, restart)
-// computes it from the stored populations instead, with the same bits.
+// computes it from the stored populations instead, with the same bits. When only points read
+// the field and they need few of this rank's nodes (last step's count), the sweep writes nothing
+// and those nodes are computed after it, again with the same bits.
 const bloodlb::VelocityOut *FixBloodlbFluid::velocity_output()
 {
   if (!field_halo_) return nullptr;
+  const LB &lat = grid_->lattice();
+  const double owned = (double) lat.nx() * lat.ny() * lat.nz();
+  vout_sparse_ = !whole_field_ && ufield_ && velocity_mode_ != VelocityMode::SWEEP &&
+      (velocity_mode_ == VelocityMode::POINTS || (double) needed_nodes_ * SPARSE_VELOCITY_COST <= owned);
+  if (vout_sparse_) return nullptr;
   vout_ = ufield_->interior_output(dx_ / update->dt);
   return &vout_;
+}
+
+// Velocity at the owned nodes of the runs (i0, i1, j, k) (global x, local j and k) from the
+// stored populations and the force of the sweep that made them: the sweep's output, bit for bit.
+void FixBloodlbFluid::velocity_from_state(const std::vector<int> &runs)
+{
+  double *origin = ufield_->data() + ufield_->at(0, 0, 0);
+  bloodlb::coupling::velocity_at_runs(grid_->lattice(), forcing_, runs.data(), runs.size() / 4,
+                                      grid_->decomposition().lo(0), dx_ / update->dt, origin,
+                                      ufield_->stride(1), ufield_->stride(2));
 }
 
 void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
@@ -575,25 +596,29 @@ void FixBloodlbFluid::update_velocity_field(double tilt, bool from_sweep)
   }
   if (!from_sweep) {
     const LB &lat = grid_->lattice();
-    double *u = ufield_->data();
+    runs_.clear();
     for (int k = 0; k < lat.nz(); ++k)
-      for (int j = 0; j < lat.ny(); ++j)
-        for (int i = 0; i < lat.nx(); ++i) {
-          const std::size_t id = lat.idx(i, j, k);
-          double F[3];
-          for (int c = 0; c < 3; ++c) F[c] = node_force(c, i, j, k);
-          lat.velocity_from_moments(id, F, uscale, u + ufield_->at(dec.lo(0) + i, j, k));
-        }
+      for (int j = 0; j < lat.ny(); ++j) runs_.insert(runs_.end(), {dec.lo(0), dec.lo(0) + lat.nx(), j, k});
+    velocity_from_state(runs_);
   }
   if (whole_field_ || !from_sweep)
     ufield_->fill(tilt / dx_, U * uscale);
   else {
-    // after a step: only the halo nodes the coupled points' stencils reach (the points do not
-    // move between here and their next use, in the next step's initial_integrate)
+    // after a step: only the nodes the coupled points' stencils reach (the points do not move
+    // between here and their next use, in the next step's initial_integrate), and the owned
+    // ones of them only if the sweep did not write them
     for (int k = 0; k < modify->nfix; ++k)
       if (auto *p = dynamic_cast<bloodlb::FieldPoints *>(modify->fix[k])) p->need_points(this, *ufield_);
-    ufield_->fill_needed(tilt / dx_, U * uscale);
+    ufield_->ask_needed(tilt / dx_);
+    runs_.clear();
+    ufield_->owned_needed(runs_);
+    needed_nodes_ = 0;
+    for (std::size_t r = 0; r < runs_.size(); r += 4) needed_nodes_ += runs_[r + 1] - runs_[r];
+    points_made_ = vout_sparse_ ? needed_nodes_ : 0;
+    if (vout_sparse_) velocity_from_state(runs_);
+    ufield_->fill_asked(tilt / dx_, U * uscale);
   }
+  vout_sparse_ = false;
   field_tilt_ = tilt;
   if (force_field_ && (!ffield_ || ffield_->halo() != field_halo_))
     ffield_ = std::make_unique<bloodlb::HaloField>(world, dec, field_halo_);
@@ -796,7 +821,7 @@ void FixBloodlbFluid::compute_stats()
   const auto &dec = grid_->decomposition();
   const double mnode = rho0_ * dx_ * dx_ * dx_;
   const double uscale = dx_ / update->dt;
-  double loc[6] = {0, 0, 0, 0, 0, 0}, glob[6];
+  double loc[7] = {0, 0, 0, 0, 0, 0, (double) points_made_}, glob[7];
   for (int k = 0; k < lat.nz(); ++k)
     for (int j = 0; j < lat.ny(); ++j) {
       const double y = (dec.lo(1) + j + 0.5) * h_[1];
@@ -815,11 +840,12 @@ void FixBloodlbFluid::compute_stats()
         loc[5] += m * y;
       }
     }
-  MPI_Allreduce(loc, glob, 6, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(loc, glob, 7, MPI_DOUBLE, MPI_SUM, world);
   for (int i = 0; i < 5; ++i) stats_[i] = glob[i];
   stats_[5] = mach_max_;
   stats_[6] = offset_used_;
   stats_[7] = glob[5];
+  stats_[8] = glob[6];
   stats_step_ = update->ntimestep;
 }
 

@@ -116,7 +116,7 @@ class FixBloodlbFluid : public Fix {
   double offset_used_;      // LE offset of the last step (distance units, in [0,Lx))
   double mach_max_;         // of the last step
   bigint stats_step_;
-  double stats_[8];
+  double stats_[9];
   double step_seconds_;
   bigint step_count_;
 
@@ -141,6 +141,17 @@ class FixBloodlbFluid : public Fix {
   void update_velocity_field(double tilt, bool from_sweep = false);
   const bloodlb::VelocityOut *velocity_output();    // for the sweep; nullptr without a field
   bloodlb::VelocityOut vout_;
+  // the sweep writes no velocity when the points need at most 1/SPARSE_VELOCITY_COST of the
+  // owned nodes: what one node computed afterwards (its 19 population lines, cold after the
+  // sweep) costs against one written by the sweep (doc/benchmarks.rst)
+  static constexpr double SPARSE_VELOCITY_COST = 100.0;
+  // keyword velocity: auto by that rule, or always the sweep, or always at the points
+  enum class VelocityMode { AUTO, SWEEP, POINTS } velocity_mode_ = VelocityMode::AUTO;
+  bool vout_sparse_ = false;        // this step's sweep writes no velocity
+  long long needed_nodes_ = 0;      // owned nodes the points needed after the last step
+  long long points_made_ = 0;       // of them, made after the sweep (0: the sweep wrote them)
+  std::vector<int> runs_;
+  void velocity_from_state(const std::vector<int> &runs);
   double field_tilt_ = 0.0;          // tilt the velocity field (and so the spreading) refers to
   bool force_field_ = false;
   bool whole_field_ = false;    // a fix reads the velocity field anywhere: fill the whole halo

@@ -4,6 +4,7 @@
 // contrast's per-node rate, a row tail, more than 64 chunks per row), and the builder keeps,
 // clears and reports what it was given; and the velocity output in the halo field's layout.
 #include "force_chunks.h"
+#include "coupling.h"
 #include "lattice.h"
 #include "lattice_totals.h"
 #include "lees_edwards.h"
@@ -276,4 +277,74 @@ TEST(ForceChunks, InterleavedVelocityOutputEqualsScalarStores)
       }
       EXPECT_EQ(written, (std::size_t) 3 * nx * ny * nz);
     }
+}
+
+TEST(ForceChunks, VelocityAtRunsEqualsSweepOutput)
+{
+  // The sweep may write no velocity, and the nodes points need are then made afterwards from
+  // the stored populations and the chunked force (coupling::velocity_at_runs): the same bits as
+  // the sweep's output, in every precision, at forced and force-free nodes, in the row's tail,
+  // for runs that overlap or reach past the row, and nothing outside the runs.
+  for (int nx : {13, 16, 600})
+    for (Precision prec : {Precision::FP64, Precision::FP32, Precision::FP32X})
+      for (int phase = 0; phase < 2; ++phase) {
+        const int ny = nx == 600 ? 3 : 5, nz = 4, xshift = 7;    // runs in a global x, as a rank's
+        Lattice A(nx, ny, nz, prec), B(nx, ny, nz, prec);
+        randomise_nonequilibrium(A, 11 + nx);
+        randomise_nonequilibrium(B, 11 + nx);
+        Forcing fc;
+        fc.omega = 1.0 / 0.83;
+        fc.omega_in = 1.0 / 2.3;
+        fc.g[0] = 3e-5;
+        fc.g[2] = -1e-5;
+        std::vector<unsigned char> ph(A.nodes_with_halo(), 0);
+        if (phase) {
+          for (std::size_t n = 0; n < ph.size(); n += 3) ph[n] = 1;
+          fc.phase = ph.data();
+        }
+        ChunkedForce cf;
+        cf.reset(nx, ny, nz);
+        const auto pts = points(nx, ny, nz, 9);
+        for (const auto &p : pts) cf.mark(p.i, p.i + 1, p.j, p.k);
+        cf.commit();
+        for (const auto &p : pts) cf.set(p.i, p.j, p.k, p.f);
+        fc.chunks = cf.view();
+        const std::size_t sy = 3 * (nx + xshift + 4), sz = sy * (ny + 2), nu = sz * (nz + 2);
+        std::vector<double> ua(nu, std::nan("")), ub(nu, std::nan(""));
+        // global x i of both at data() + 3 + 3 i: the sweep's output starts at xshift
+        double *origin = ub.data() + 3;
+        VelocityOut va;
+        for (int c = 0; c < 3; ++c) va.u[c] = ua.data() + 3 + 3 * xshift + c;
+        va.sx = 3;
+        va.sy = sy;
+        va.sz = sz;
+        va.scale = 0.7;
+        std::vector<double> s1, s2;
+        exchange_periodic_le(A, 1.3, 0.01, s1, &fc);
+        exchange_periodic_le(B, 1.3, 0.01, s2, &fc);
+        A.stream_collide(fc, &va);
+        B.stream_collide(fc);
+        // the stencil rows of the points (two nodes each, one past the row's end), a whole row,
+        // one overlapping it, and a row with no force
+        std::vector<int> runs;
+        for (const auto &p : pts) runs.insert(runs.end(), {p.i + xshift, p.i + xshift + 2, p.j, p.k});
+        runs.insert(runs.end(), {xshift, xshift + nx, 1, 2, xshift + 3, xshift + 9, 1, 2, xshift + 2, xshift + 4, ny - 1, 0});
+        coupling::velocity_at_runs(B, fc, runs.data(), runs.size() / 4, xshift, 0.7, origin, sy / 3, sz / 3);
+        std::size_t forced = 0, made = 0;
+        std::vector<char> in_run(nu, 0);
+        for (std::size_t r = 0; r < runs.size(); r += 4)
+          for (int i = runs[r]; i < std::min(runs[r + 1], xshift + nx); ++i)
+            for (int c = 0; c < 3; ++c) in_run[3 + 3 * (i + runs[r + 2] * sy / 3 + runs[r + 3] * sz / 3) + c] = 1;
+        for (std::size_t n = 0; n < nu; ++n) {
+          if (!in_run[n]) {
+            ASSERT_TRUE(std::isnan(ub[n])) << "entry " << n << " outside the runs was written";
+            continue;
+          }
+          ++made;
+          ASSERT_EQ(ub[n], ua[n]) << "nx=" << nx << " prec=" << (int) prec << " phase=" << phase << " entry " << n;
+        }
+        for (const auto &p : pts) forced += cf.get(0, p.i, p.j, p.k) != 0.0;
+        EXPECT_GT(made, (std::size_t) 3 * nx);
+        EXPECT_GT(forced, (std::size_t) 10);
+      }
 }

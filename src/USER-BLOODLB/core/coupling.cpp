@@ -10,6 +10,29 @@
 namespace bloodlb {
 namespace coupling {
 
+void velocity_at_runs(const Lattice &lat, const Forcing &fc, const int *runs, std::size_t nruns, int xshift,
+                      double scale, double *origin, std::ptrdiff_t sy, std::ptrdiff_t sz)
+{
+  // sparse rows cost a miss per population array each: a few rows' misses in flight (raw
+  // addresses in FP64 storage only)
+  constexpr std::size_t AHEAD = 4;
+  const bool raw = lat.precision() == Precision::FP64;
+  for (std::size_t r = 0; r < nruns; ++r) {
+    if (raw && r + AHEAD < nruns) {
+      const int *a = runs + 4 * (r + AHEAD);
+      const std::size_t id = lat.idx(std::max(a[0] - xshift, 0), a[2], a[3]);
+      for (int q = 0; q < Lattice::Q; ++q) __builtin_prefetch(lat.f(q) + id);
+    }
+    const int *run = runs + 4 * r;
+    const int j = run[2], k = run[3];
+    for (int i = std::max(run[0] - xshift, 0); i < std::min(run[1] - xshift, lat.nx()); ++i) {
+      double F[3];
+      for (int c = 0; c < 3; ++c) F[c] = node_force(fc, lat, c, i, j, k);
+      lat.velocity_from_moments(lat.idx(i, j, k), F, scale, origin + 3 * ((i + xshift) + j * sy + k * sz));
+    }
+  }
+}
+
 int kernel_width(Kernel k)
 {
   switch (k) {

@@ -9,6 +9,8 @@
 #include <cstddef>
 
 namespace bloodlb {
+class Lattice;
+struct Forcing;
 namespace coupling {
 
 // Immersed-boundary kernels phi(r), r in node spacings, of 2, 3 or 4 nodes per axis:
@@ -43,6 +45,14 @@ AxisStencil axis_stencil(Kernel k, const double s[3]);
 void interpolate(const AxisStencil &st, const double *origin, std::ptrdiff_t sy, std::ptrdiff_t sz,
                  double u[3]);
 void spread(const AxisStencil &st, double *origin, std::ptrdiff_t sy, std::ptrdiff_t sz, const double f[3]);
+
+// The velocity the sweep's VelocityOut holds (lattice.h), computed after the sweep at the nodes of
+// runs (i0, i1, j, k) only, i offset by -xshift into the lattice's interior: from the stored
+// populations and the force of the sweep `fc` that made them (node_force), the same bits. Node
+// (i,j,k) goes to origin[3 * (i + j * sy + k * sz) + c] (i not offset). For points that need a
+// few nodes, instead of the sweep writing every node; runs may overlap (a node is then made twice).
+void velocity_at_runs(const Lattice &lat, const Forcing &fc, const int *runs, std::size_t nruns, int xshift,
+                      double scale, double *origin, std::ptrdiff_t sy, std::ptrdiff_t sz);
 
 // Steady response of a BGK D3Q19 fluid (Guo forcing, relaxation time tau, lattice units
 // dx = dt = rho = 1) in a periodic cube of side L to a point force spread with a kernel and read
