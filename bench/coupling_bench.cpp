@@ -4,7 +4,9 @@
 // node's three components together) written component by component (the generic path) and as
 // whole streamed vectors; with the spread force of N particles' trilinear stencils (2x2x2 nodes
 // at random points) as a per-node field read at every node (dense) and held in chunks, spread
-// and the chunks built every step as fix bloodlb/fluid does (chunk_build: that alone). Usage: coupling_bench nx ny nz N steps
+// and the chunks built every step as fix bloodlb/fluid does (chunk_build: that alone); and with
+// no velocity output in the sweep, the velocity made afterwards at the stencils' nodes only
+// (vout_sparse, and twoway_sparse with the chunks). Usage: coupling_bench nx ny nz N steps
 // rounds; by hand (build/coupling_bench), numbers in doc/benchmarks.rst.
 #include "coupling.h"
 #include "force_chunks.h"
@@ -65,6 +67,10 @@ int main(int argc, char **argv)
     p.w[2] = s[2] - p.k;
     for (double &f : p.f) f = 1e-6 * (U(gen) - 0.5);
   }
+  // in lattice order, as LAMMPS's spatial sort of the atoms (bench/run_np.py) leaves them
+  std::sort(pts.begin(), pts.end(), [](const P &a, const P &b) {
+    return a.k != b.k ? a.k < b.k : a.j != b.j ? a.j < b.j : a.i < b.i;
+  });
   std::vector<double> dense[3];
   for (auto &d : dense) d.assign(L.nodes_with_halo(), 0.0);
   for (const auto &p : pts)
@@ -103,14 +109,17 @@ int main(int argc, char **argv)
   fc.omega = 1.0 / 0.8;
   Forcing fdense = fc;
   for (int d = 0; d < 3; ++d) fdense.field[d] = dense[d].data();
-  const char *name[] = {"fluid", "vout_split", "vout_vector", "twoway_dense", "twoway_chunks", "chunk_build"};
-  double best[6] = {1e300, 1e300, 1e300, 1e300, 1e300, 1e300};
+  const char *name[] = {"fluid", "vout_split", "vout_vector", "twoway_dense", "twoway_chunks", "chunk_build",
+                        "vout_sparse", "twoway_sparse"};
+  constexpr int NV = 8;
+  double best[NV];
+  std::fill(best, best + NV, 1e300);
   for (int r = 0; r < rounds; ++r)
-    for (int v = 0; v < 6; ++v) {
+    for (int v = 0; v < NV; ++v) {
       L.stream_collide(fc);
       const double t0 = cpu_seconds();
       for (int s = 0; s < steps; ++s) {
-        if (v < 5) {
+        if (v != 5) {
           L.periodic_self(1);
           L.periodic_self(2);
         }
@@ -119,19 +128,25 @@ int main(int argc, char **argv)
         if (v == 2) L.stream_collide(fc, &v3);
         if (v == 3) L.stream_collide(fdense, &vsplit);
         if (v == 5) build();
-        if (v == 4) {
+        if (v == 4 || v == 7) {
           build();
           Forcing fch = fc;
           fch.chunks = chunks.view();
-          L.stream_collide(fch, &v3);
+          L.stream_collide(fch, v == 4 ? &v3 : nullptr);
+          if (v == 7) coupling::velocity_at_runs(L, fch, runs.data(), runs.size() / 4, 0, 1.0, v3.u[0], sy / 3, sz / 3);
+        }
+        if (v == 6) {
+          L.stream_collide(fc);
+          coupling::velocity_at_runs(L, fc, runs.data(), runs.size() / 4, 0, 1.0, v3.u[0], sy / 3, sz / 3);
         }
       }
       best[v] = std::min(best[v], (cpu_seconds() - t0) / steps);
     }
   std::printf("coupling %dx%dx%d N=%d (%zu chunks of %d):", nx, ny, nz, np, chunks.chunks(), Lattice::chunk_width());
-  for (int v = 0; v < 6; ++v) std::printf(" %s_ms=%.3f", name[v], 1e3 * best[v]);
+  for (int v = 0; v < NV; ++v) std::printf(" %s_ms=%.3f", name[v], 1e3 * best[v]);
   std::printf("\ncoupling shares of the fluid sweep: vout_split=%.3f vout_vector=%.3f twoway_dense=%.3f "
-              "twoway_chunks=%.3f (of which spreading and the chunks' build %.3f)\n", best[1] / best[0] - 1, best[2] / best[0] - 1,
-              best[3] / best[0] - 1, best[4] / best[0] - 1, best[5] / best[0]);
+              "twoway_chunks=%.3f (of which spreading and the chunks' build %.3f) vout_sparse=%.3f twoway_sparse=%.3f\n",
+              best[1] / best[0] - 1, best[2] / best[0] - 1, best[3] / best[0] - 1, best[4] / best[0] - 1,
+              best[5] / best[0], best[6] / best[0] - 1, best[7] / best[0] - 1);
   return 0;
 }

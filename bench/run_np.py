@@ -29,6 +29,9 @@ Times are wall clock of the whole job, so on 2 ranks both costs are per node (or
 spreading for two-way, neighbour checks and migration between ranks), not only the fix. The
 LAMMPS timing breakdown's Modify line (fixes) and the Comm/Neigh lines go into the CSV too.
 Atoms are sorted spatially (atom_modify sort 1000 1.0), as in any run with a pair style.
+With --baseline <lmp> every run is made with that binary too (e.g. main's), right before the same
+run with this one (A B A B ..., so both see the same load), and reported as case <case>_baseline
+(as bench/run_cells.py does).
 All numbers go to <build-dir>/bench/np.csv; inputs and logs to <build-dir>/bench/np_runs/.
 """
 
@@ -86,11 +89,6 @@ def np_input(nx, ny, nz, steps, mode, n, grid=None):
     return "\n".join(lines)
 
 
-def run_once(args, ranks, inp, steps, log, rundir):
-    """Loop time of the last run, its timing breakdown, atom count and CPU use."""
-    return rf.run_timed(args, ranks, inp, steps, log, rundir, SECTION_RE)
-
-
 def slope_through(x0, y0, xs, ys):
     """Least-squares slope of y - y0 = c (x - x0)."""
     num = sum((x - x0) * (y - y0) for x, y in zip(xs, ys))
@@ -114,6 +112,8 @@ def main():
     ap.add_argument("--mpirun", default="mpirun", help="MPI launcher (default: %(default)s)")
     ap.add_argument("--timeout", type=float, default=900, help="seconds per run (default: %(default)s)")
     ap.add_argument("--out", default="np", help="name of the CSV and run directory (default: %(default)s)")
+    ap.add_argument("--baseline", type=Path,
+                    help="another LAMMPS binary, run right before this one in every round, reported as case <case>_baseline")
     args = ap.parse_args()
     if args.repeat is None:
         args.repeat = 1 if args.quick else 3
@@ -152,6 +152,12 @@ def main():
     snapshot = rundir / "lmp"    # a private copy: a rebuild during the benchmark cannot interfere
     shutil.copy2(args.lmp, snapshot)
     args.lmp = snapshot
+    binaries = {"": args.lmp}
+    if args.baseline:
+        if not os.access(args.baseline, os.X_OK):
+            sys.exit(f"run_np: --baseline {args.baseline} is not an executable")
+        binaries = {"_baseline": rundir / "lmp_baseline", "": args.lmp}    # baseline first: same load
+        shutil.copy2(args.baseline, binaries["_baseline"])
     max_steps = int(MAX_STRAIN / SHEAR_ERATE) - WARMUP
     rows, failed = [], False
 
@@ -164,77 +170,83 @@ def main():
         for r in runs:
             inputs[r] = rundir / f"in.{name}.{label[r]}"
             inputs[r].write_text(np_input(nx, ny, nz, steps, r[0], r[1], grid))
-        # round robin over the variants, so that a busy spell on this shared machine hits all of
-        # them alike; per variant the fastest run counts
+        variants = [(b,) + r for r in runs for b in binaries]
+        # round robin over the variants (and binaries), so that a busy spell on this shared
+        # machine hits all of them alike; per variant the fastest run counts
         best, worst, alltimes, bad = {}, {}, {}, set()
         cpu_best = {}    # least CPU time (loop time x CPU use): robust to the job being descheduled
         for rep in range(args.repeat):
-            for r in runs:
-                if r in bad:
+            for v in variants:
+                if v in bad:
                     continue
-                rf.note(f"run_np: {name}: {label[r]}, {steps} steps, run {rep + 1} of {args.repeat}")
-                log = rundir / f"{name}.{label[r]}.{rep + 1}.log"
+                b, r = v[0], v[1:]
+                rf.note(f"run_np: {name}: {label[r]}{b}, {steps} steps, run {rep + 1} of {args.repeat}")
+                log = rundir / f"{name}.{label[r]}{b}.{rep + 1}.log"
                 try:
-                    t, sec, atoms, cpu = run_once(args, ranks, inputs[r], steps, log, rundir)
+                    t, sec, atoms, cpu = rf.run_timed(args, ranks, inputs[r], steps, log, rundir, SECTION_RE,
+                                                      binaries[b])
                     if atoms != r[1]:
                         raise rf.RunError(f"run had {atoms} atoms, expected {r[1]}")
                 except rf.RunError as e:
-                    rf.note(f"run_np: {name}: {label[r]} failed: {e}")
+                    rf.note(f"run_np: {name}: {label[r]}{b} failed: {e}")
                     failed = True
-                    bad.add(r)
+                    bad.add(v)
                     continue
-                worst[r] = max(worst.get(r, 0.0), t)
-                cpu_best[r] = min(cpu_best.get(r, math.inf), t * cpu / 100.0)
-                alltimes.setdefault(r, []).append(t)
-                if r not in best or t < best[r][0]:
-                    best[r] = (t, sec, cpu)
-        res, med = {}, {}
-        for r in runs:
-            med[r] = statistics.median(alltimes[r]) if r in alltimes and r not in bad else math.nan
-            t, sec, cpu = best.get(r, (math.nan, {k: math.nan for k in SECTION_RE}, math.nan))
-            if r in bad:
-                t = math.nan
-            if cpu < rf.BUSY_CPU_PCT:
-                rf.note(f"run_np: {name}: {label[r]}: warning: its fastest run got only {cpu:.0f}% CPU; "
-                        "another process competed for the cores, so this number is unreliable")
-            res[r] = t
-            rows.append({"case": name, "nodes": nodes, "ranks": ranks, "mode": r[0], "nps": r[1],
-                         "steps": steps, "repeats": args.repeat, "loop_time_s": rf.fmt(t, 6),
-                         "loop_time_worst_s": rf.fmt(worst.get(r, math.nan), 6),
-                         "loop_time_median_s": rf.fmt(med[r], 6),
-                         "ns_per_step": rf.fmt(t / steps * 1e9, 0),
-                         "modify_s": rf.fmt(sec["Modify"], 6), "comm_s": rf.fmt(sec["Comm"], 6),
-                         "neigh_s": rf.fmt(sec["Neigh"], 6), "cpu_use_pct": rf.fmt(cpu, 1)})
-        t_fluid = res[("fluid", 0)]
-        t_node = t_fluid / (nodes * steps)
-        print(f"bench np-{name}-fluid: ns_per_node_step={rf.fmt(t_node * 1e9, 3)} "
-              f"mlups={rf.fmt(nodes * steps / t_fluid / 1e6, 2)}", flush=True)
-        for mode in modes:
-            t0 = res[(mode, 0)]
-            over = (t0 - t_fluid) / t_fluid
-            over_med = (med[(mode, 0)] - med[("fluid", 0)]) / med[("fluid", 0)]
-            c = slope_through(0, t0, nps, [res[(mode, n)] for n in nps]) / steps
-            label = mode.replace("-", "")
-            share = (res[(mode, 5000)] - t_fluid) / t_fluid if 5000 in nps else math.nan
-            share_med = (med[(mode, 5000)] - med[("fluid", 0)]) / med[("fluid", 0)] if 5000 in nps else math.nan
-            cf = cpu_best.get(("fluid", 0), math.nan)
-            share_cpu = (cpu_best.get((mode, 5000), math.nan) - cf) / cf if 5000 in nps else math.nan
-            print(f"bench np-{name}-{label}: fixed_overhead={rf.fmt(over, 3)} "
-                  f"fixed_overhead_median={rf.fmt(over_med, 3)} "
-                  f"ns_per_np_step={rf.fmt(c * 1e9, 1)} np_to_node_ratio={rf.fmt(c / t_node, 2)} "
-                  f"np_share_5000={rf.fmt(share, 3)} np_share_5000_median={rf.fmt(share_med, 3)} "
-                  f"np_share_5000_cpu={rf.fmt(share_cpu, 3)}",
-                  flush=True)
-            for r in rows:
-                if r["case"] == name and r["mode"] == mode:
-                    r.update({"fixed_overhead": rf.fmt(over, 4), "fixed_overhead_median": rf.fmt(over_med, 4),
-                              "ns_per_np_step": rf.fmt(c * 1e9, 2),
-                              "np_to_node_ratio": rf.fmt(c / t_node, 3),
-                              "np_share_5000": rf.fmt(share, 4), "np_share_5000_median": rf.fmt(share_med, 4),
-                              "np_share_5000_cpu": rf.fmt(share_cpu, 4)})
-        for r in rows:
-            if r["case"] == name:
-                r["ns_per_node_step"] = rf.fmt(t_node * 1e9, 4)
+                worst[v] = max(worst.get(v, 0.0), t)
+                cpu_best[v] = min(cpu_best.get(v, math.inf), t * cpu / 100.0)
+                alltimes.setdefault(v, []).append(t)
+                if v not in best or t < best[v][0]:
+                    best[v] = (t, sec, cpu)
+        for b in binaries:
+            res, med = {}, {}
+            for r in runs:
+                v = (b,) + r
+                med[r] = statistics.median(alltimes[v]) if v in alltimes and v not in bad else math.nan
+                t, sec, cpu = best.get(v, (math.nan, {k: math.nan for k in SECTION_RE}, math.nan))
+                if v in bad:
+                    t = math.nan
+                if cpu < rf.BUSY_CPU_PCT:
+                    rf.note(f"run_np: {name}: {label[r]}{b}: warning: its fastest run got only {cpu:.0f}% CPU; "
+                            "another process competed for the cores, so this number is unreliable")
+                res[r] = t
+                rows.append({"case": name + b, "nodes": nodes, "ranks": ranks,
+                             "mode": r[0], "nps": r[1],
+                             "steps": steps, "repeats": args.repeat, "loop_time_s": rf.fmt(t, 6),
+                             "loop_time_worst_s": rf.fmt(worst.get(v, math.nan), 6),
+                             "loop_time_median_s": rf.fmt(med[r], 6),
+                             "ns_per_step": rf.fmt(t / steps * 1e9, 0),
+                             "modify_s": rf.fmt(sec["Modify"], 6), "comm_s": rf.fmt(sec["Comm"], 6),
+                             "neigh_s": rf.fmt(sec["Neigh"], 6), "cpu_use_pct": rf.fmt(cpu, 1)})
+            t_fluid = res[("fluid", 0)]
+            t_node = t_fluid / (nodes * steps)
+            mine = [row for row in rows if row["case"] == name + b]
+            print(f"bench np-{name}{b}-fluid: ns_per_node_step={rf.fmt(t_node * 1e9, 3)} "
+                  f"mlups={rf.fmt(nodes * steps / t_fluid / 1e6, 2)}", flush=True)
+            for mode in modes:
+                t0 = res[(mode, 0)]
+                over = (t0 - t_fluid) / t_fluid
+                over_med = (med[(mode, 0)] - med[("fluid", 0)]) / med[("fluid", 0)]
+                c = slope_through(0, t0, nps, [res[(mode, n)] for n in nps]) / steps
+                label_m = mode.replace("-", "")
+                share = (res[(mode, 5000)] - t_fluid) / t_fluid if 5000 in nps else math.nan
+                share_med = (med[(mode, 5000)] - med[("fluid", 0)]) / med[("fluid", 0)] if 5000 in nps else math.nan
+                cf = cpu_best.get((b, "fluid", 0), math.nan)
+                share_cpu = (cpu_best.get((b, mode, 5000), math.nan) - cf) / cf if 5000 in nps else math.nan
+                print(f"bench np-{name}{b}-{label_m}: fixed_overhead={rf.fmt(over, 3)} "
+                      f"fixed_overhead_median={rf.fmt(over_med, 3)} "
+                      f"ns_per_np_step={rf.fmt(c * 1e9, 1)} np_to_node_ratio={rf.fmt(c / t_node, 2)} "
+                      f"np_share_5000={rf.fmt(share, 3)} np_share_5000_median={rf.fmt(share_med, 3)} "
+                      f"np_share_5000_cpu={rf.fmt(share_cpu, 3)}",
+                      flush=True)
+                for row in mine:
+                    if row["mode"] == mode:
+                        row.update({"fixed_overhead": rf.fmt(over, 4), "fixed_overhead_median": rf.fmt(over_med, 4),
+                                    "ns_per_np_step": rf.fmt(c * 1e9, 2),
+                                    "np_to_node_ratio": rf.fmt(c / t_node, 3),
+                                    "np_share_5000": rf.fmt(share, 4), "np_share_5000_median": rf.fmt(share_med, 4),
+                                    "np_share_5000_cpu": rf.fmt(share_cpu, 4)})
+            for row in mine:
+                row["ns_per_node_step"] = rf.fmt(t_node * 1e9, 4)
 
     fields = ["case", "nodes", "ranks", "mode", "nps", "steps", "repeats", "loop_time_s", "loop_time_worst_s",
               "loop_time_median_s", "ns_per_step", "modify_s", "comm_s", "neigh_s", "cpu_use_pct", "ns_per_node_step",
