@@ -36,6 +36,16 @@ comm_modify cutoff 1.0
 """
 
 
+def grid_input(procs, data="atoms.data"):
+    """The start of an input on the processor grid `procs` (e.g. "2 1 1") reading the particles of
+    `data`, timestep 1, neighbour checks every step; and the number of ranks it needs."""
+    nranks = 1
+    for v in procs.split():
+        nranks *= int(v)
+    return (HEADER.replace("boundary p p p\n", f"boundary p p p\nprocessors {procs}\n")
+            + f"read_data {data}\ntimestep 1.0\nneigh_modify every 1 delay 0 check yes\n"), nranks
+
+
 def box(nx, ny, nz, dx=1.0, tilt=0.0):
     return (f"region box prism 0 {nx*dx} 0 {ny*dx} 0 {nz*dx} {tilt} 0 0\n"
             "create_box 1 box\nmass 1 1.0\n")

@@ -31,6 +31,7 @@ cases = [
     ("vtk_short", FIX + "dx 1.0 tau 0.8 vtk 10\n", "'vtk' expects 2 values (N prefix), got only 1"),
     ("vtk_zero", FIX + "dx 1.0 tau 0.8 vtk 0 out\n", "'vtk' expects a positive integer, got '0'"),
     ("mach_negative", FIX + "dx 1.0 tau 0.8 mach -1\n", "'mach' expects a positive number, got '-1'"),
+    ("velocity_word", FIX + "dx 1.0 tau 0.8 velocity dense\n", "'velocity' expects auto, sweep or points, got 'dense'"),
     ("unknown_keyword", FIX + "dx 1.0 tau 0.8 colour red\n", "unknown keyword 'colour'"),
     ("duplicate_keyword", FIX + "dx 1.0 tau 0.8 density 1 density 2\n", "'density' is given twice"),
     ("dx_trailing", FIX + "dx 1.0x tau 0.8\n", "'dx' expects a positive number, got '1.0x'"),

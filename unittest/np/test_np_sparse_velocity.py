@@ -10,6 +10,7 @@ in a particle's velocity. The fluid's 9th output counts the nodes made after the
 velocity sweep, a few per particle with velocity points (the keyword acts)."""
 import numpy as np
 
+from bloodlb import grid_input
 from lbtest import Checks, parse_args, read_dump, run_lammps, thermo, write_particles
 
 a = parse_args()
@@ -32,16 +33,8 @@ write_particles(f"{a.workdir}/atoms.data", pos, (NX, NY, NZ), TILT)
 
 def run(procs, stencil, mode):
     tag = f"{procs.replace(' ', '')}_{stencil}_{mode}"
-    nranks = int(np.prod([int(v) for v in procs.split()]))
-    s = f"""units lj
-atom_style atomic
-boundary p p p
-processors {procs}
-comm_modify cutoff 1.0
-read_data atoms.data
-timestep 1.0
-neigh_modify every 1 delay 0 check yes
-fix fl all bloodlb/fluid dx 1.0 tau 0.9 density 1.0 init random 0.01 0.01 7 velocity {mode}
+    s, nranks = grid_input(procs)
+    s += f"""fix fl all bloodlb/fluid dx 1.0 tau 0.9 density 1.0 init random 0.01 0.01 7 velocity {mode}
 fix shear all deform 1 xy erate {ERATE} remap v
 fix np all bloodlb/np fluid fl temp 1e-4 seed 5 radius 0.2 coupling two-way friction_g 20 stencil {stencil}
 fix push all addforce 2e-3 1e-3 -5e-4

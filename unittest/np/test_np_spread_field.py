@@ -12,6 +12,7 @@ images alone, independently of the package's halo field, reduce and per-node for
 in chunks of the sweep's vector width: a misplaced, missing or doubled node force shows)."""
 import numpy as np
 
+from bloodlb import grid_input
 from lbtest import Checks, parse_args, read_vti, run_lammps, sheared_stencil, write_particles
 
 a = parse_args()
@@ -48,16 +49,7 @@ def reference(stencil):
 
 def run(procs, stencil):
     tag = f"{procs.replace(' ', '')}_{stencil}"
-    nranks = int(np.prod([int(v) for v in procs.split()]))
-    s = f"""units lj
-atom_style atomic
-boundary p p p
-processors {procs}
-comm_modify cutoff 1.0
-read_data atoms.data
-timestep 1.0
-neigh_modify every 1 delay 0 check yes
-"""
+    s, nranks = grid_input(procs)
     # one constant force per atom: set as its velocity, stored once, read back by addforce
     s += "".join(f"set atom {i + 1} vx {F[0]!r} vy {F[1]!r} vz {F[2]!r}\n" for i, F in enumerate(force))
     s += f"""fix keep all store/state 0 vx vy vz

@@ -12,6 +12,7 @@ interpolated here from the velocity field the fluid writes after the first step 
 geometry of the images, independently of the package's halo field."""
 import numpy as np
 
+from bloodlb import grid_input
 from lbtest import Checks, parse_args, read_dump, read_vti, run_lammps, sheared_stencil, write_particles
 
 a = parse_args()
@@ -46,16 +47,8 @@ def interpolate(u, p, stencil, tilt, U):
 
 def run(procs, stencil):
     tag = f"{procs.replace(' ', '')}_{stencil}"
-    nranks = int(np.prod([int(v) for v in procs.split()]))
-    s = f"""units lj
-atom_style atomic
-boundary p p p
-processors {procs}
-comm_modify cutoff 1.0
-read_data atoms.data
-timestep 1.0
-neigh_modify every 1 delay 0 check yes
-fix fl all bloodlb/fluid dx 1.0 tau 0.9 density 1.0 init random 0.01 0.01 7 vtk 1 field_{tag}
+    s, nranks = grid_input(procs)
+    s += f"""fix fl all bloodlb/fluid dx 1.0 tau 0.9 density 1.0 init random 0.01 0.01 7 vtk 1 field_{tag}
 fix shear all deform 1 xy erate {ERATE} remap v
 fix np all bloodlb/np fluid fl temp 1e-300 seed 5 radius 0.1 coupling one-way stencil {stencil}
 dump d all custom 1 traj_{tag}.dump id xu yu zu
