@@ -24,10 +24,15 @@ class BloodlbSurface : protected Pointers {
   // whatever newton_bond, so exactly one rank owns it. f(tag of a, tag of c).
   template <class F> static void owned_triangles(const Atom *atom, int i, F &&f)
   {
+    owned_triangles_typed(atom, i, [&](tagint a, tagint c, int) { f(a, c); });
+  }
+  // the same, f(tag of a, tag of c, angle type)
+  template <class F> static void owned_triangles_typed(const Atom *atom, int i, F &&f)
+  {
     const tagint ti = atom->tag[i];
     for (int m = 0; m < atom->num_angle[i]; ++m)
       if (atom->angle_atom2[i][m] == ti && atom->angle_type[i][m] > 0)
-        f(atom->angle_atom1[i][m], atom->angle_atom3[i][m]);
+        f(atom->angle_atom1[i][m], atom->angle_atom3[i][m], atom->angle_type[i][m]);
   }
   // local indices v of the triangle (a, i, c), a and c at their images closest to i; false if
   // either is not on this rank
@@ -93,6 +98,14 @@ class BloodlbSurface : protected Pointers {
   void pre_exchange();     // the owning fix's: the reference as a displacement ...
   void post_neighbor();    // ... and back, for the atoms' new positions (wrapped, migrated)
 
+  // The squared distances from p to n triangles given by their corners' local indices (3 each),
+  // all at once (bloodlb::morse::point_triangles_sq, vectorised; a triangle with a corner < 0
+  // gets 0): a loop over a point's candidates keeps those below r^2 (1 + SCREEN_MARGIN) and
+  // decides them by the exact distance, which gives the triangles and bits of the exact
+  // distance of all. Valid until the next call.
+  const double *screen(const double p[3], int n, const int *corners);
+  static constexpr double SCREEN_MARGIN = 1e-9;
+
   // forces on owned and ghost atoms: zero before the loop, reverse-communicate, add to atom->f
   void zero_forces();
   double **fm;
@@ -112,6 +125,8 @@ class BloodlbSurface : protected Pointers {
   std::string who_, cutname_;
   int mgroupbit_, nmax_;
   std::vector<int> vstamp_, tstamp_, cand_, ctri_;    // stamped, never cleared
+  std::vector<double> scorner_, sd2_;    // screen(): corners (9 rows of sstride_), distances
+  int sstride_ = 0;
   std::vector<std::array<int, 4>> hits_;    // near(): triangle index and its corners
   // per owned and ghost atom its triangles: index and corners' local indices (closest images)
   std::vector<int> img_beg_, img_cnt_, img_, bimg_;
