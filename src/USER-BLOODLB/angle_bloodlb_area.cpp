@@ -102,6 +102,7 @@ void AngleBloodlbArea::init_style()
                         "bloodlb/membrane or give 'A0'", t);
   a0_build_ = -1;
   hold_ = FixBloodlbIBM::holder(lmp);
+  fused_ = nullptr;    // a fix bloodlb/cell fused yes sets it again in its init (after this)
 }
 
 double AngleBloodlbArea::rest_area(int type, int i1, int i2, int i3) const
@@ -118,6 +119,7 @@ void AngleBloodlbArea::compute(int eflag, int vflag)
 {
   if (hold_ && hold_->held_step()) return;    // energy and virial stay those of the held forces
   ev_init(eflag, vflag);
+  if (fused_) return;    // fix bloodlb/cell fused yes adds this term (energy and virial zero here)
 
   double **x = atom->x;
   double **f = atom->f;

@@ -32,6 +32,13 @@ class AngleBloodlbArea : public Angle {
   void write_data(FILE *) override;
   double single(int, int, int, int) override;
 
+  // fix bloodlb/cell fused yes evaluates this style's term in its own pass over the triangles
+  // (one normal and area per triangle for the local and global terms): set at each of its
+  // init(), after this style's init_style() has cleared it; this style then adds nothing
+  void set_fused(const class Fix *by) { fused_ = by; }
+  double kd_of(int type) const { return kd[type]; }
+  double rest_area(int type, int i1, int i2, int i3) const;
+
  protected:
   double *kd, *a0fix;    // a0fix = 0: rest area from the reference positions x0
   // each angle-list entry's rest area, rebuilt with the list (and at every init)
@@ -39,8 +46,9 @@ class AngleBloodlbArea : public Angle {
   bigint a0_build_;    // neighbor->ncalls of the list a0_ was made for
   const class FixBloodlbIBM *hold_ = nullptr;    // fix bloodlb/ibm every K: skip the held steps
 
+  const class Fix *fused_ = nullptr;
+
   void allocate();
-  double rest_area(int type, int i1, int i2, int i3) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -16,10 +16,12 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "memory.h"
 #include "neighbor.h"
 #include "update.h"
 
+#include "angle_bloodlb_area.h"
 #include "bloodlb_args.h"
 #include "bloodlb_surface.h"
 #include "fix_bloodlb_ibm.h"
@@ -33,10 +35,14 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 namespace mb = bloodlb::membrane;
+namespace {
+constexpr std::size_t POS = 13;    // pos_ per triangle: 3 vertices, normal, its length
+}
 
 FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), ka_(0.0), kv_(0.0), ncell_(0), ref_stale_(true), energy_(0.0),
-    fcell_(nullptr), nmax_(0), tris_build_(-1), check_every_(100), vlimit_(0.0)
+    fcell_(nullptr), nmax_(0), check_every_(100), vlimit_(0.0), tris_build_(-1), fused_(false),
+    angle_(nullptr), elocal_(0.0)
 {
   if (narg < 5)
     error->all(FLERR, "Illegal fix bloodlb/cell command: expected 'fix ID group bloodlb/cell "
@@ -50,16 +56,17 @@ FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
     else if (key == "kv") kv_ = p.real(key, arg[iarg + 1], nonnegative());
     else if (key == "check") check_every_ = p.integer(key, arg[iarg + 1], 0);
     else if (key == "vlimit") vlimit_ = p.real(key, arg[iarg + 1], positive());
-    else p.unknown(arg[iarg], {"ka", "kv", "check", "vlimit"});
+    else if (key == "fused") fused_ = p.choice(key, arg[iarg + 1], {"no", "yes"}) == 1;
+    else p.unknown(arg[iarg], {"ka", "kv", "check", "vlimit", "fused"});
   }
-  if (!p.given("ka") && !p.given("kv")) p.fail("give at least one of 'ka' and 'kv'");
+  if (!p.given("ka") && !p.given("kv") && !fused_) p.fail("give at least one of 'ka' and 'kv' (or 'fused yes')");
 
   scalar_flag = 1;
   extscalar = 1;
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = 9;
   extvector = -1;
-  extlist = new int[size_vector]{1, 1, 0, 0, 1, 1, 1, 1};
+  extlist = new int[size_vector]{1, 1, 0, 0, 1, 1, 1, 1, 1};
   global_freq = 1;
   energy_global_flag = 1;
   virial_global_flag = 1;
@@ -92,6 +99,23 @@ void FixBloodlbCell::init()
     error->all(FLERR, "Fix bloodlb/cell needs the cells' triangles as angles");
   ref_stale_ = true;
   hold_ = FixBloodlbIBM::holder(lmp);
+  angle_ = nullptr;
+  if (fused_) {
+    if (!force->angle || strcmp(force->angle_style, "bloodlb/area") != 0)
+      error->all(FLERR, "Fix bloodlb/cell: 'fused yes' takes over the local area term of angle_style bloodlb/area, "
+                        "but the angle style is {}", force->angle ? force->angle_style : "none");
+    // every angle must be one of this fix's triangles, or the style's term would be lost for it
+    int bad = 0;
+    for (int i = 0; i < atom->nlocal && !bad; i++)
+      if (atom->num_angle[i] > 0 && (!(atom->mask[i] & groupbit) || atom->molecule[i] <= 0)) bad = 1;
+    MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT, MPI_MAX, world);
+    if (bad)
+      error->all(FLERR, "Fix bloodlb/cell: 'fused yes' needs every atom with angles in group {} and in a cell "
+                        "(molecule ID > 0): angle_style bloodlb/area adds nothing while this fix fuses it",
+                 group->names[igroup]);
+    angle_ = dynamic_cast<AngleBloodlbArea *>(force->angle);
+    angle_->set_fused(this);
+  }
 }
 
 void FixBloodlbCell::setup(int vflag)
@@ -113,16 +137,21 @@ void FixBloodlbCell::min_post_force(int vflag)
 void FixBloodlbCell::gather_triangles()
 {
   tris_.clear();
+  la_.clear();
   const int nlocal = atom->nlocal;
   tagint *tag = atom->tag;
   for (int i = 0; i < nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->molecule[i] <= 0) continue;
-    BloodlbSurface::owned_triangles(atom, i, [&](tagint a, tagint c) {
+    BloodlbSurface::owned_triangles_typed(atom, i, [&](tagint a, tagint c, int type) {
       int v[3];
       if (!BloodlbSurface::triangle_images(atom, domain, i, a, c, v))
         error->one(FLERR, "Fix bloodlb/cell: triangle {} {} {} has an atom missing on this rank "
                           "at step {} (increase comm_modify cutoff)", a, tag[i], c, update->ntimestep);
       tris_.push_back({v[0], i, v[2], (int) atom->molecule[i]});
+      if (fused_) {    // the style's own rest area (x0 is never wrapped: any image gives it)
+        la_.push_back(angle_->kd_of(type));
+        la_.push_back(angle_->rest_area(type, v[0], i, v[2]));
+      }
     });
   }
   tris_build_ = neighbor->ncalls;
@@ -134,12 +163,14 @@ void FixBloodlbCell::centroids(double **pos, bool unwrap, std::vector<double> &c
   std::vector<double> loc(4 * (ncell_ + 1), 0.0);
   c.assign(4 * (ncell_ + 1), 0.0);
   const int nlocal = atom->nlocal;
+  xu_.resize(3 * (std::size_t) nlocal);
   for (int i = 0; i < nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const tagint cell = atom->molecule[i];
     if (cell <= 0) continue;
     double p[3] = {pos[i][0], pos[i][1], pos[i][2]};
     if (unwrap) domain->unmap(pos[i], atom->image[i], p);
+    for (int d = 0; d < 3; d++) xu_[3 * i + d] = p[d];
     for (int d = 0; d < 3; d++) loc[4 * cell + d] += p[d];
     loc[4 * cell + 3] += 1.0;
   }
@@ -149,13 +180,12 @@ void FixBloodlbCell::centroids(double **pos, bool unwrap, std::vector<double> &c
       for (int d = 0; d < 3; d++) c[4 * cell + d] /= c[4 * cell + 3];
 }
 
-// the triangle's vertices relative to its cell's centroid c: the owner unwrapped, the other
-// two at their closest-image offsets from it (x0 is never wrapped: used as is)
-void FixBloodlbCell::triangle_positions(const Tri &t, double **pos, bool unwrap,
+// the triangle's vertices relative to its cell's centroid c: the owner at ub (unwrapped, as
+// centroids() made it; x0 is never wrapped: used as is), the other two at their closest-image
+// offsets from it
+void FixBloodlbCell::triangle_positions(const Tri &t, double **pos, const double *ub,
                                         const double *c, double p[3][3])
 {
-  double ub[3] = {pos[t.b][0], pos[t.b][1], pos[t.b][2]};
-  if (unwrap) domain->unmap(pos[t.b], atom->image[t.b], ub);
   const int v[3] = {t.a, t.b, t.c};
   for (int n = 0; n < 3; n++)
     for (int d = 0; d < 3; d++) p[n][d] = ub[d] - c[d] + (pos[v[n]][d] - pos[t.b][d]);
@@ -170,7 +200,7 @@ void FixBloodlbCell::compute_references()
   std::vector<double> loc(2 * (ncell_ + 1), 0.0), tot(2 * (ncell_ + 1), 0.0);
   for (const Tri &t : tris_) {
     double p[3][3];
-    triangle_positions(t, atom->x0, false, &c0[4 * t.cell], p);
+    triangle_positions(t, atom->x0, &xu_[3 * t.b], &c0[4 * t.cell], p);
     loc[2 * t.cell] += mb::triangle_area(p[0], p[1], p[2]);
     loc[2 * t.cell + 1] += mb::triangle_volume(p[0], p[1], p[2]);
   }
@@ -209,15 +239,26 @@ void FixBloodlbCell::post_force(int vflag)
   // (2) centroids, then totals
   std::vector<double> c;
   centroids(atom->x, true, c);
-  std::vector<double> loc(2 * (ncell_ + 1), 0.0), tot(2 * (ncell_ + 1), 0.0);
-  pos_.resize(9 * tris_.size());
+  // the last slot: the local area energy (fused), reduced with the totals
+  std::vector<double> loc(2 * (ncell_ + 1) + 1, 0.0), tot(2 * (ncell_ + 1) + 1, 0.0);
+  pos_.resize(POS * tris_.size());
+  double el = 0.0;
   for (std::size_t k = 0; k < tris_.size(); k++) {
     const Tri &t = tris_[k];
-    double(*p)[3] = reinterpret_cast<double(*)[3]>(&pos_[9 * k]);
-    triangle_positions(t, atom->x, true, &c[4 * t.cell], p);
-    loc[2 * t.cell] += mb::triangle_area(p[0], p[1], p[2]);
+    double *q = &pos_[POS * k];
+    double(*p)[3] = reinterpret_cast<double(*)[3]>(q);
+    triangle_positions(t, atom->x, &xu_[3 * t.b], &c[4 * t.cell], p);
+    // the normal once, for the area here and its gradient below (mb::triangle_area's value)
+    q[12] = mb::triangle_normal(p[0], p[1], p[2], q + 9);
+    const double A = 0.5 * q[12];
+    loc[2 * t.cell] += A;
     loc[2 * t.cell + 1] += mb::triangle_volume(p[0], p[1], p[2]);
+    if (fused_) {    // mb::local_area's energy
+      const double dA = A - la_[2 * k + 1];
+      el += 0.5 * la_[2 * k] * dA * dA / la_[2 * k + 1];
+    }
   }
+  loc.back() = el;
   MPI_Allreduce(loc.data(), tot.data(), (int) loc.size(), MPI_DOUBLE, MPI_SUM, world);
 
   A_.assign(ncell_ + 1, 0.0);
@@ -247,9 +288,10 @@ void FixBloodlbCell::post_force(int vflag)
     sa0 += A0_[cell];
     sv0 += V0_[cell];
   }
-  energy_ = ea + ev;
-  const double vals[8] = {ea, ev, da, dv, sa, sv, sa0, sv0};
-  std::copy(vals, vals + 8, vec_);
+  elocal_ = tot.back();
+  energy_ = ea + ev + elocal_;
+  const double vals[9] = {ea, ev, da, dv, sa, sv, sa0, sv0, elocal_};
+  std::copy(vals, vals + 9, vec_);
 
   // (3) forces on owned and ghost atoms, then reverse communication
   const int nall = atom->nlocal + atom->nghost;
@@ -261,9 +303,12 @@ void FixBloodlbCell::post_force(int vflag)
   for (int i = 0; i < nall; i++) fcell_[i][0] = fcell_[i][1] = fcell_[i][2] = 0.0;
   for (std::size_t k = 0; k < tris_.size(); k++) {
     const Tri &t = tris_[k];
-    const double(*p)[3] = reinterpret_cast<const double(*)[3]>(&pos_[9 * k]);
+    const double *q = &pos_[POS * k];
+    const double(*p)[3] = reinterpret_cast<const double(*)[3]>(q);
     double fv[3][3];
-    mb::area_volume_forces(coeff[t.cell], p[0], p[1], p[2], fv[0], fv[1], fv[2]);
+    // fused: + k_d (A - A0) / A0 of the triangle's own term (mb::local_area's force)
+    const double local = fused_ ? la_[2 * k] * (0.5 * q[12] - la_[2 * k + 1]) / la_[2 * k + 1] : 0.0;
+    mb::area_volume_forces_n(coeff[t.cell], local, q + 9, q[12], p[0], p[1], p[2], fv[0], fv[1], fv[2]);
     const int v[3] = {t.a, t.b, t.c};
     for (int n = 0; n < 3; n++)
       for (int d = 0; d < 3; d++) fcell_[v[n]][d] += fv[n][d];

@@ -43,7 +43,7 @@ class FixBloodlbCell : public Fix {
   std::vector<double> A0_, V0_;      // per cell, from x0
   std::vector<double> A_, V_;        // per cell, current
   bool ref_stale_;
-  double energy_, vec_[8];
+  double energy_, vec_[9];
   double **fcell_;                   // per owned+ghost atom, reverse-communicated
   int nmax_;
   int check_every_;                  // instability checks every this many steps (0: none)
@@ -56,11 +56,20 @@ class FixBloodlbCell : public Fix {
   };
   std::vector<Tri> tris_;
   bigint tris_build_;          // neighbor->ncalls of the atom indices tris_ holds
-  std::vector<double> pos_;    // per triangle its 3 vertices relative to the centroid, this step
+  // per triangle, this step: its 3 vertices relative to the centroid (9), then its normal (3)
+  // and the normal's length (1), made once for the totals and the forces
+  std::vector<double> pos_;
+  std::vector<double> xu_;     // per owned atom its unwrapped position, this step
+
+  // fused yes: angle_style bloodlb/area's local area term in this fix's triangle pass
+  bool fused_;
+  class AngleBloodlbArea *angle_;
+  std::vector<double> la_;     // per triangle (fused): k_d and A0 of its angle
+  double elocal_;              // the local area energy (fused), this rank's triangles
 
   void gather_triangles();
   void centroids(double **pos, bool unwrap, std::vector<double> &c);
-  void triangle_positions(const Tri &t, double **pos, bool unwrap, const double *c, double p[3][3]);
+  void triangle_positions(const Tri &t, double **pos, const double *ub, const double *c, double p[3][3]);
   void compute_references();
   void check_cells();
 };

@@ -42,6 +42,11 @@ cases = [
     ("fix_kv_text", "fix c2 all bloodlb/cell ka 1 kv big\n", "Fix bloodlb/cell: 'kv' expects a number >= 0, got 'big'"),
     ("fix_no_value", "fix c2 all bloodlb/cell ka 1 kv\n", "Fix bloodlb/cell: 'kv' expects 1 value, got nothing"),
     ("fix_unknown", "fix c2 all bloodlb/cell ka 1 kw 2\n", "Fix bloodlb/cell: unknown keyword 'kw'"),
+    ("fix_fused_value", "fix c2 all bloodlb/cell ka 1 fused maybe\n", "Fix bloodlb/cell: 'fused' expects no or yes, got 'maybe'"),
+    ("fix_fused_style", "angle_style zero\nangle_coeff *\nfix c2 all bloodlb/cell ka 1 fused yes\n",
+     "Fix bloodlb/cell: 'fused yes' takes over the local area term of angle_style bloodlb/area, but the angle style is zero"),
+    ("fix_fused_group", "group half id <= 10\nfix c2 half bloodlb/cell ka 1 fused yes\n",
+     "Fix bloodlb/cell: 'fused yes' needs every atom with angles in group half"),
 ]
 for name, body, expect in cases:
     ck.error(a.lmp, a.workdir, BASE + body + "run 0\n", name, expect)

@@ -82,17 +82,21 @@ double triangle_area(const double x1[3], const double x2[3], const double x3[3])
   return 0.5 * std::sqrt(dot(n, n));
 }
 
-double triangle_area_gradient(const double x1[3], const double x2[3], const double x3[3],
-                              double g1[3], double g2[3], double g3[3])
+double triangle_normal(const double x1[3], const double x2[3], const double x3[3], double n[3])
 {
-  double a[3], b[3], n[3];
+  double a[3], b[3];
   sub(x2, x1, a);
   sub(x3, x1, b);
   cross(a, b, n);
-  const double nn = std::sqrt(dot(n, n));
+  return std::sqrt(dot(n, n));
+}
+
+void area_gradient_from_normal(const double n[3], double nn, const double x1[3], const double x2[3],
+                               const double x3[3], double g1[3], double g2[3], double g3[3])
+{
   if (nn == 0.0) {
     for (int d = 0; d < 3; ++d) g1[d] = g2[d] = g3[d] = 0.0;
-    return 0.0;
+    return;
   }
   // dA/dx_v = (1/2) nhat x (edge opposite v, taken counter-clockwise)
   double u[3], e[3];
@@ -103,7 +107,15 @@ double triangle_area_gradient(const double x1[3], const double x2[3], const doub
   cross(u, e, g2);
   sub(x2, x1, e);
   cross(u, e, g3);
-  return 0.5 * nn;
+}
+
+double triangle_area_gradient(const double x1[3], const double x2[3], const double x3[3],
+                              double g1[3], double g2[3], double g3[3])
+{
+  double n[3];
+  const double nn = triangle_normal(x1, x2, x3, n);
+  area_gradient_from_normal(n, nn, x1, x2, x3, g1, g2, g3);
+  return nn == 0.0 ? 0.0 : 0.5 * nn;
 }
 
 double triangle_volume(const double x1[3], const double x2[3], const double x3[3])
@@ -163,61 +175,100 @@ AreaVolumeCoeff area_volume_coeff(const AreaVolumeModel &mdl, const AreaVolume &
 void area_volume_forces(const AreaVolumeCoeff &c, const double x1[3], const double x2[3],
                         const double x3[3], double f1[3], double f2[3], double f3[3])
 {
+  double n[3];
+  const double nn = triangle_normal(x1, x2, x3, n);
+  area_volume_forces_n(c, 0.0, n, nn, x1, x2, x3, f1, f2, f3);
+}
+
+void area_volume_forces_n(const AreaVolumeCoeff &c, double dU_dA_local, const double n[3], double nn,
+                          const double x1[3], const double x2[3], const double x3[3], double f1[3],
+                          double f2[3], double f3[3])
+{
   double a1[3], a2[3], a3[3], v1[3], v2[3], v3[3];
-  triangle_area_gradient(x1, x2, x3, a1, a2, a3);
+  area_gradient_from_normal(n, nn, x1, x2, x3, a1, a2, a3);
   triangle_volume_gradient(x1, x2, x3, v1, v2, v3);
+  const double dA = c.dU_dA + dU_dA_local;
   for (int d = 0; d < 3; ++d) {
-    f1[d] = -c.dU_dA * a1[d] - c.dU_dV * v1[d];
-    f2[d] = -c.dU_dA * a2[d] - c.dU_dV * v2[d];
-    f3[d] = -c.dU_dA * a3[d] - c.dU_dV * v3[d];
+    f1[d] = -dA * a1[d] - c.dU_dV * v1[d];
+    f2[d] = -dA * a2[d] - c.dU_dV * v2[d];
+    f3[d] = -dA * a3[d] - c.dU_dV * v3[d];
   }
 }
 
 // ---------------------------------------------------------------------------------------------
 namespace {
-// outward normals (unnormalised, |n| = twice the area) of (i,j,k) and (k,j,l), the shared edge
-// e = xk - xj, and C = cos(theta) |nA||nB|, S = sin(theta) |nA||nB| (both normals are
-// perpendicular to e, so nA x nB is along e and C^2 + S^2 = |nA|^2 |nB|^2)
+// The pair's outward normals (unnormalised, |n| = twice the area) of (i,j,k) and (k,j,l), the
+// shared edge e = xk - xj, and C = cos(theta) |nA||nB|, S = sin(theta) |nA||nB| (both normals
+// are perpendicular to e, so nA x nB is along e and C^2 + S^2 = |nA|^2 |nB|^2). The reciprocals
+// the gradient and the cosine need are made once: two divisions and two square roots per
+// dihedral (the bending's cost was mostly its seven divisions and three roots).
+struct Frame {
+  double nA[3], nB[3], e[3];
+  double nA2 = 0.0, nB2 = 0.0;
+  double L = 0.0, iL2 = 0.0;    // |e|, 1/|e|^2
+  double iAB = 0.0;             // 1/(|nA|^2 |nB|^2)
+  double C = 0.0, S = 0.0;
+  bool ok = false;              // neither triangle degenerate
+};
+
 inline void dihedral_setup(const double xi[3], const double xj[3], const double xk[3],
-                           const double xl[3], double nA[3], double nB[3], double e[3],
-                           double &C, double &S)
+                           const double xl[3], Frame &f)
 {
   double a[3], b[3];
   sub(xj, xi, a);
   sub(xk, xi, b);
-  cross(a, b, nA);
+  cross(a, b, f.nA);
   sub(xj, xk, a);
   sub(xl, xk, b);
-  cross(a, b, nB);
-  sub(xk, xj, e);
+  cross(a, b, f.nB);
+  sub(xk, xj, f.e);
+  f.nA2 = dot(f.nA, f.nA);
+  f.nB2 = dot(f.nB, f.nB);
+  const double L2 = dot(f.e, f.e), AB = f.nA2 * f.nB2;
+  // a zero edge makes both normals zero: AB > 0 implies L2 > 0
+  f.ok = AB > 0.0 && L2 > 0.0;
+  if (!f.ok) return;    // theta = atan2(0, 0) = 0, zero gradient
+  f.L = std::sqrt(L2);
+  f.iL2 = 1.0 / L2;
+  f.iAB = 1.0 / AB;
   double c[3];
-  cross(nA, nB, c);
-  const double L = std::sqrt(dot(e, e));
-  C = dot(nA, nB);
-  S = dot(c, e) / L;
+  cross(f.nA, f.nB, c);
+  f.C = dot(f.nA, f.nB);
+  f.S = dot(c, f.e) * (f.L * f.iL2);
 }
 
-// d theta / dx of the four vertices from the setup's normals and edge; zero if degenerate
-inline void theta_gradient(const double xi[3], const double xj[3], const double xl[3],
-                           const double nA[3], const double nB[3], const double e[3],
+// cos(theta), sin(theta) (1, 0 if degenerate)
+inline void frame_cos_sin(const Frame &f, double &c, double &s)
+{
+  if (!f.ok) {
+    c = 1.0;
+    s = 0.0;
+    return;
+  }
+  const double ir = std::sqrt(f.iAB);
+  c = f.C * ir;
+  s = f.S * ir;
+}
+
+// d theta / dx of the four vertices from the frame; zero if degenerate
+inline void theta_gradient(const double xi[3], const double xj[3], const double xl[3], const Frame &f,
                            double gi[3], double gj[3], double gk[3], double gl[3])
 {
-  const double nA2 = dot(nA, nA), nB2 = dot(nB, nB), L2 = dot(e, e);
-  if (nA2 == 0.0 || nB2 == 0.0 || L2 == 0.0) {
+  if (!f.ok) {
     for (int d = 0; d < 3; ++d) gi[d] = gj[d] = gk[d] = gl[d] = 0.0;
     return;
   }
-  const double L = std::sqrt(L2);
-  // The wing vertices only tilt their own triangle about the edge: |d theta| = 1/height.
-  scale(-L / nA2, nA, gi);
-  scale(-L / nB2, nB, gl);
+  // The wing vertices only tilt their own triangle about the edge: |d theta| = 1/height
+  // (-L/|nA|^2 nA, -L/|nB|^2 nB).
+  scale(-f.L * f.nB2 * f.iAB, f.nA, gi);
+  scale(-f.L * f.nA2 * f.iAB, f.nB, gl);
   // The edge vertices take the rest, split by where i and l project onto the edge, so that
   // the gradient is translation and rotation invariant (Blondel & Karplus 1996).
   double r[3];
   sub(xi, xj, r);
-  const double ti = dot(r, e) / L2;
+  const double ti = dot(r, f.e) * f.iL2;
   sub(xl, xj, r);
-  const double tl = dot(r, e) / L2;
+  const double tl = dot(r, f.e) * f.iL2;
   for (int d = 0; d < 3; ++d) {
     gj[d] = -(1.0 - ti) * gi[d] - (1.0 - tl) * gl[d];
     gk[d] = -ti * gi[d] - tl * gl[d];
@@ -229,34 +280,27 @@ double dihedral_theta(const double xi[3], const double xj[3], const double xk[3]
                       const double xl[3])
 {
   // atan2 so theta is accurate at any angle, not only near 0 or pi
-  double nA[3], nB[3], e[3], C, S;
-  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
-  return std::atan2(S, C);
+  Frame f;
+  dihedral_setup(xi, xj, xk, xl, f);
+  return std::atan2(f.S, f.C);
 }
 
 void dihedral_cos_sin(const double xi[3], const double xj[3], const double xk[3],
                       const double xl[3], double &c, double &s)
 {
-  double nA[3], nB[3], e[3], C, S;
-  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
-  const double r = std::sqrt(C * C + S * S);
-  if (r > 0.0) {
-    c = C / r;
-    s = S / r;
-  } else {    // degenerate: theta = atan2(0, 0) = 0, as dihedral_theta
-    c = 1.0;
-    s = 0.0;
-  }
+  Frame f;
+  dihedral_setup(xi, xj, xk, xl, f);
+  frame_cos_sin(f, c, s);
 }
 
 double dihedral_theta_gradient(const double xi[3], const double xj[3], const double xk[3],
                                const double xl[3], double gi[3], double gj[3], double gk[3],
                                double gl[3])
 {
-  double nA[3], nB[3], e[3], C, S;
-  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
-  theta_gradient(xi, xj, xl, nA, nB, e, gi, gj, gk, gl);
-  return std::atan2(S, C);
+  Frame f;
+  dihedral_setup(xi, xj, xk, xl, f);
+  theta_gradient(xi, xj, xl, f, gi, gj, gk, gl);
+  return std::atan2(f.S, f.C);
 }
 
 void bending_law(BendingLaw law, double k_b, double cos_d, double sin_d, double &U, double &dU)
@@ -277,12 +321,12 @@ double bending_cs(double k_b, double cos0, double sin0, const double xi[3], cons
                   const double xk[3], const double xl[3], double fi[3], double fj[3],
                   double fk[3], double fl[3], BendingLaw law)
 {
-  double nA[3], nB[3], e[3], C, S;
-  dihedral_setup(xi, xj, xk, xl, nA, nB, e, C, S);
-  theta_gradient(xi, xj, xl, nA, nB, e, fi, fj, fk, fl);
+  Frame fr;
+  dihedral_setup(xi, xj, xk, xl, fr);
+  theta_gradient(xi, xj, xl, fr, fi, fj, fk, fl);
   // cos and sin of theta - theta0 from those of theta and theta0: no atan2, sin or cos
-  const double r = std::sqrt(C * C + S * S);
-  const double c = r > 0.0 ? C / r : 1.0, s = r > 0.0 ? S / r : 0.0;
+  double c, s;
+  frame_cos_sin(fr, c, s);
   const double sin_d = s * cos0 - c * sin0, cos_d = c * cos0 + s * sin0;
   double U, dU;
   bending_law(law, k_b, cos_d, sin_d, U, dU);

@@ -50,6 +50,12 @@ double triangle_area(const double x1[3], const double x2[3], const double x3[3])
 // Area and its gradient dA/dx_n. Zero gradient for a degenerate (zero-area) triangle.
 double triangle_area_gradient(const double x1[3], const double x2[3], const double x3[3],
                               double g1[3], double g2[3], double g3[3]);
+// The same in two parts, for a pass that needs the area before the gradient (fix bloodlb/cell:
+// the totals are reduced over ranks in between): the normal n = (x2 - x1) x (x3 - x1), returning
+// |n| = twice the area; then the gradient from n and |n|. Bit for bit triangle_area_gradient.
+double triangle_normal(const double x1[3], const double x2[3], const double x3[3], double n[3]);
+void area_gradient_from_normal(const double n[3], double nn, const double x1[3], const double x2[3],
+                               const double x3[3], double g1[3], double g2[3], double g3[3]);
 // Signed volume of the tetrahedron (origin, x1, x2, x3): x1 . (x2 x x3) / 6. Summed over a
 // closed outward-oriented mesh it is the enclosed volume, whatever the origin, provided every
 // triangle of the cell (on every rank, for the volume and for its forces) uses the same one.
@@ -88,6 +94,12 @@ AreaVolumeCoeff area_volume_coeff(const AreaVolumeModel &mdl, const AreaVolume &
 // This triangle's share of -(dU/dA) dA/dx - (dU/dV) dV/dx.
 void area_volume_forces(const AreaVolumeCoeff &c, const double x1[3], const double x2[3],
                         const double x3[3], double f1[3], double f2[3], double f3[3]);
+// The same from the triangle's normal and |n| (triangle_normal), with dU_dA_local added to the
+// cell's dU/dA: the local area term of the same triangle, k_d (A - A0_t) / A0_t, in one
+// gradient (dU_dA_local = 0 gives area_volume_forces bit for bit).
+void area_volume_forces_n(const AreaVolumeCoeff &c, double dU_dA_local, const double n[3], double nn,
+                          const double x1[3], const double x2[3], const double x3[3], double f1[3],
+                          double f2[3], double f3[3]);
 
 // ---------------------------------------------------------------------------------------------
 // Bending over the edge j-k shared by triangles (i,j,k) and (k,j,l), with d = theta - theta0:
