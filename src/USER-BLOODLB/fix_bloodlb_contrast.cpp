@@ -132,6 +132,7 @@ void FixBloodlbContrast::init()
     error->one(FLERR, "Fix bloodlb/contrast: the fluid's grid is not usable for the indicator: {}", e.what());
   }
   phase_.assign(g.size, 0);
+  ind_->attach_phase(phase_.data());    // the indicator keeps the bytes where it writes runs
   build_mesh();
   // a new run or a restart: from scratch, with the positions and tilt of now, so that the
   // fluid's output at the run's first step (its setup) shows the cells too
@@ -277,8 +278,6 @@ void FixBloodlbContrast::refresh(double tilt, bool scratch)
     err = e.what();
   }
   fail_from_core(err.empty() ? nullptr : err.c_str());
-  const int *cell = ind_->cell();
-  for (std::size_t i = 0; i < phase_.size(); ++i) phase_[i] = cell[i] >= 0;
   if (update->ntimestep == leak_step_) {
     // debug_leak: one node outside every cell flagged (rank 0's first), for the check's own test
     const auto &lat = fluid_->grid().lattice();

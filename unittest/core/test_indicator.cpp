@@ -657,6 +657,9 @@ TEST(Indicator, IncrementalEqualsFromScratch)
     cells.push_back(placed(rbc613(), R, at));
   }
   Indicator inc(g);
+  // the attached phase bytes, written only where runs change, stay (cell >= 0) everywhere
+  std::vector<unsigned char> phase((std::size_t) 64 * 88 * 48, 0);
+  inc.attach_phase(phase.data());
   for (int step = 0; step < 6; ++step) {
     Cells cs;
     for (int i = 0; i < 4; ++i)
@@ -666,6 +669,13 @@ TEST(Indicator, IncrementalEqualsFromScratch)
     fresh.compute(cs.view());
     ASSERT_EQ(inc.grid().size, (std::size_t) 64 * 88 * 48);
     ASSERT_TRUE(std::equal(inc.cell(), inc.cell() + inc.grid().size, fresh.cell())) << "step " << step;
+    std::size_t bad = 0, inside = 0;
+    for (std::size_t n = 0; n < phase.size(); ++n) {
+      bad += phase[n] != (inc.cell()[n] >= 0);
+      inside += phase[n];
+    }
+    EXPECT_EQ(bad, 0u) << "step " << step;
+    EXPECT_GT(inside, 0u);
     for (int i = 0; i < 4; ++i) EXPECT_EQ(inc.count(10 + i), fresh.count(10 + i));
     EXPECT_EQ(inc.count(11) == 0, step == 3);
     EXPECT_EQ(inc.ncells(), step == 3 ? 3 : 4);    // a cell that left is forgotten

@@ -112,6 +112,7 @@ long Indicator::count(int id) const
 void Indicator::clear()
 {
   std::fill(cell_.begin(), cell_.end(), -1);
+  if (phase_) std::fill_n(phase_, cell_.size(), (unsigned char) 0);
   cells_.clear();
 }
 
@@ -171,6 +172,10 @@ void Indicator::update(const CellMeshes &m)
     for (const Run &r : c.runs) {
       int *p = cell_.data() + r.start;
       for (int i = 0; i < r.len; ++i) p[i] = p[i] == id ? -1 : p[i];    // a select: vectorises
+      if (phase_) {
+        unsigned char *f = phase_ + r.start;
+        for (int i = 0; i < r.len; ++i) f[i] = p[i] >= 0;
+      }
     }
     if (!c.seen) {
       it = cells_.erase(it);
@@ -180,6 +185,7 @@ void Indicator::update(const CellMeshes &m)
     long cnt = 0;
     for (const Run &r : fresh) {
       std::fill_n(cell_.data() + r.start, r.len, id);
+      if (phase_) std::fill_n(phase_ + r.start, r.len, (unsigned char) 1);
       cnt += r.len;
     }
     c.runs.swap(fresh);

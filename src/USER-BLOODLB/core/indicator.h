@@ -90,6 +90,12 @@ class Indicator {
   // Forget all cells and clear every node.
   void clear();
 
+  // Optional: an array of grid().size bytes kept equal to (cell() >= 0) by update, compute and
+  // clear, written only where runs are cleared or written (the fluid's phase bytes: no pass over
+  // the whole block per update). Taken as all outside (0) now, as cell() is at construction;
+  // attach before the first update. nullptr detaches.
+  void attach_phase(unsigned char *phase) { phase_ = phase; }
+
   // The Lees-Edwards offset changes with the box tilt; runs already written stay valid.
   void set_le_offset(double offset) { grid_.le_offset = offset; }
 
@@ -124,6 +130,7 @@ class Indicator {
 
   IndicatorGrid grid_;
   std::vector<int> cell_;
+  unsigned char *phase_ = nullptr;
   std::unordered_map<int, CellState> cells_;
   // scratch kept between updates
   std::vector<int64_t> P_;    // vertices in fixed point (2^-20 lattice spacings)
