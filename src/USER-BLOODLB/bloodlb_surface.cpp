@@ -619,11 +619,9 @@ void BloodlbSurface::search(double reach, int groupbit, bool other_cells, const 
   double **x = atom->x;
   const tagint *molecule = atom->molecule;
   (void) groupbit;
-  const double keep = reach * reach * (1.0 + SCREEN_MARGIN);
   for (const int i : points) {
     const int n = near(i, other_cells);
     const std::size_t before = tmp_tri_.size();
-    const double *d2 = screen(x[i], n, ctri_.data());
     for (int q = 0; q < n; ++q) {
       const int *v = &ctri_[3 * (std::size_t) q];
       if (v[0] < 0 || v[1] < 0 || v[2] < 0) {
@@ -631,7 +629,6 @@ void BloodlbSurface::search(double reach, int groupbit, bool other_cells, const 
         tmp_cor_.insert(tmp_cor_.end(), {-1, -1, -1});
         continue;
       }
-      if (!(d2[q] < keep)) continue;    // beyond reach: the exact distance would say so too
       if (other_cells && molecule[v[0]] == molecule[i]) continue;
       if (!(bloodlb::morse::point_triangle(x[i], x[v[0]], x[v[1]], x[v[2]]).d < reach)) continue;
       tmp_tri_.push_back(cand_[q]);
@@ -771,27 +768,6 @@ bool BloodlbSurface::refresh(double cutoff, double skin, int groupbit, bool othe
     lbeg_.push_back((int) (lcor_.size() / 3));
   }
   return fresh;
-}
-
-const double *BloodlbSurface::screen(const double p[3], int n, const int *corners)
-{
-  if (n > sstride_) {
-    sstride_ = std::max(n, 2 * sstride_);
-    scorner_.resize(9 * (std::size_t) sstride_);
-    sd2_.resize(sstride_);
-  }
-  double **x = atom->x;
-  const std::size_t st = sstride_;
-  for (int q = 0; q < n; ++q) {
-    const int *v = corners + 3 * q;
-    const bool all = v[0] >= 0 && v[1] >= 0 && v[2] >= 0;
-    for (int c = 0; c < 3; ++c) {
-      const double *xc = all ? x[v[c]] : p;    // a point triangle at p: distance 0, kept
-      for (int d = 0; d < 3; ++d) scorner_[(3 * c + d) * st + q] = xc[d];
-    }
-  }
-  bloodlb::morse::point_triangles_sq(p, n, scorner_.data(), sstride_, sd2_.data());
-  return sd2_.data();
 }
 
 void BloodlbSurface::zero_forces()

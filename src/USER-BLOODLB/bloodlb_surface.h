@@ -98,14 +98,6 @@ class BloodlbSurface : protected Pointers {
   void pre_exchange();     // the owning fix's: the reference as a displacement ...
   void post_neighbor();    // ... and back, for the atoms' new positions (wrapped, migrated)
 
-  // The squared distances from p to n triangles given by their corners' local indices (3 each),
-  // all at once (bloodlb::morse::point_triangles_sq, vectorised; a triangle with a corner < 0
-  // gets 0): a loop over a point's candidates keeps those below r^2 (1 + SCREEN_MARGIN) and
-  // decides them by the exact distance, which gives the triangles and bits of the exact
-  // distance of all. Valid until the next call.
-  const double *screen(const double p[3], int n, const int *corners);
-  static constexpr double SCREEN_MARGIN = 1e-9;
-
   // forces on owned and ghost atoms: zero before the loop, reverse-communicate, add to atom->f
   void zero_forces();
   double **fm;
@@ -125,8 +117,6 @@ class BloodlbSurface : protected Pointers {
   std::string who_, cutname_;
   int mgroupbit_, nmax_;
   std::vector<int> vstamp_, tstamp_, cand_, ctri_;    // stamped, never cleared
-  std::vector<double> scorner_, sd2_;    // screen(): corners (9 rows of sstride_), distances
-  int sstride_ = 0;
   std::vector<std::array<int, 4>> hits_;    // near(): triangle index and its corners
   // per owned and ghost atom its triangles: index and corners' local indices (closest images)
   std::vector<int> img_beg_, img_cnt_, img_, bimg_;

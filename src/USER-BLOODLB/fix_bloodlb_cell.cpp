@@ -36,7 +36,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 namespace mb = bloodlb::membrane;
 namespace {
-constexpr std::size_t POS = 13;    // pos_ per triangle: 3 vertices, normal, its length
+constexpr std::size_t POS = 9;    // pos_ per triangle: its 3 vertices
 }
 
 FixBloodlbCell::FixBloodlbCell(LAMMPS *lmp, int narg, char **arg) :
@@ -248,9 +248,9 @@ void FixBloodlbCell::post_force(int vflag)
     double *q = &pos_[POS * k];
     double(*p)[3] = reinterpret_cast<double(*)[3]>(q);
     triangle_positions(t, atom->x, &xu_[3 * t.b], &c[4 * t.cell], p);
-    // the normal once, for the area here and its gradient below (mb::triangle_area's value)
-    q[12] = mb::triangle_normal(p[0], p[1], p[2], q + 9);
-    const double A = 0.5 * q[12];
+    // (the normal is made again below rather than kept: pos_ is read back from memory, and
+    // four more doubles per triangle cost more there than the cross product saves)
+    const double A = mb::triangle_area(p[0], p[1], p[2]);
     loc[2 * t.cell] += A;
     loc[2 * t.cell + 1] += mb::triangle_volume(p[0], p[1], p[2]);
     if (fused_) {    // mb::local_area's energy
@@ -303,12 +303,13 @@ void FixBloodlbCell::post_force(int vflag)
   for (int i = 0; i < nall; i++) fcell_[i][0] = fcell_[i][1] = fcell_[i][2] = 0.0;
   for (std::size_t k = 0; k < tris_.size(); k++) {
     const Tri &t = tris_[k];
-    const double *q = &pos_[POS * k];
-    const double(*p)[3] = reinterpret_cast<const double(*)[3]>(q);
-    double fv[3][3];
-    // fused: + k_d (A - A0) / A0 of the triangle's own term (mb::local_area's force)
-    const double local = fused_ ? la_[2 * k] * (0.5 * q[12] - la_[2 * k + 1]) / la_[2 * k + 1] : 0.0;
-    mb::area_volume_forces_n(coeff[t.cell], local, q + 9, q[12], p[0], p[1], p[2], fv[0], fv[1], fv[2]);
+    const double(*p)[3] = reinterpret_cast<const double(*)[3]>(&pos_[POS * k]);
+    double fv[3][3], n[3];
+    // one normal for both terms; fused: + k_d (A - A0) / A0 of the triangle's own term
+    // (mb::local_area's force), A = |n| / 2 as in the sums above
+    const double nn = mb::triangle_normal(p[0], p[1], p[2], n);
+    const double local = fused_ ? la_[2 * k] * (0.5 * nn - la_[2 * k + 1]) / la_[2 * k + 1] : 0.0;
+    mb::area_volume_forces_n(coeff[t.cell], local, n, nn, p[0], p[1], p[2], fv[0], fv[1], fv[2]);
     const int v[3] = {t.a, t.b, t.c};
     for (int n = 0; n < 3; n++)
       for (int d = 0; d < 3; d++) fcell_[v[n]][d] += fv[n][d];

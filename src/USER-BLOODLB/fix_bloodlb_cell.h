@@ -56,9 +56,7 @@ class FixBloodlbCell : public Fix {
   };
   std::vector<Tri> tris_;
   bigint tris_build_;          // neighbor->ncalls of the atom indices tris_ holds
-  // per triangle, this step: its 3 vertices relative to the centroid (9), then its normal (3)
-  // and the normal's length (1), made once for the totals and the forces
-  std::vector<double> pos_;
+  std::vector<double> pos_;    // per triangle its 3 vertices relative to the centroid, this step
   std::vector<double> xu_;     // per owned atom its unwrapped position, this step
 
   // fused yes: angle_style bloodlb/area's local area term in this fix's triangle pass

@@ -180,19 +180,15 @@ void FixBloodlbContact::compute(int vflag)
 
   best_.clear();
   surf_->refresh(rc_, skin_, groupbit, true);
-  const double keep = rc_ * rc_ * (1.0 + BloodlbSurface::SCREEN_MARGIN);
   for (int k = 0; k < surf_->list_points(); ++k) {
     const int i = surf_->list_point(k), nt = surf_->list_size(k);
     const int *ctri = surf_->list_vertices(k);
     const tagint own = molecule[i];
 
     // the closest triangle of each other cell (the list holds only those, in ascending
-    // triangle index, which breaks ties); most listed triangles are beyond the cutoff (the
-    // list reaches cutoff + skin): a vectorised screen first, the exact distance for the rest
-    const double *d2 = surf_->screen(x[i], nt, ctri);
+    // triangle index, which breaks ties)
     best_.clear();
     for (int q = 0; q < nt; ++q) {
-      if (!(d2[q] < keep)) continue;
       const int *v = ctri + 3 * q;
       ms::Closest c;
       if (!ms::point_triangle_within(x[i], x[v[0]], x[v[1]], x[v[2]], rc_, c)) continue;

@@ -400,17 +400,13 @@ void FixBloodlbMorse::compute(int vflag, bool minimize)
   energy_reduced_ = stats_reduced_ = false;
 
   surf_->refresh(morse_.r0, skin_, groupbit, false);
-  const double keep = morse_.r0 * morse_.r0 * (1.0 + BloodlbSurface::SCREEN_MARGIN);
   for (int k = 0; k < surf_->list_points(); ++k) {
     const int i = surf_->list_point(k), nt = surf_->list_size(k);
     const int *ctri = surf_->list_vertices(k);
 
-    // the closest triangle of each cell (ascending triangle index breaks ties: deterministic);
-    // the list reaches r0 + skin: a vectorised screen first, the exact distance for the rest
-    const double *d2 = surf_->screen(x[i], nt, ctri);
+    // the closest triangle of each cell (ascending triangle index breaks ties: deterministic)
     best_.clear();
     for (int q = 0; q < nt; ++q) {
-      if (!(d2[q] < keep)) continue;
       const int *v = ctri + 3 * q;
       ms::Closest c;
       if (!ms::point_triangle_within(x[i], x[v[0]], x[v[1]], x[v[2]], morse_.r0, c)) continue;

@@ -133,6 +133,6 @@ for name, opts, expect in [
         ("check_frac", "ka 0 check 1.5", "'check' expects an integer >= 0, got '1.5'"),
         ("vlimit_zero", "ka 0 vlimit 0", "'vlimit' expects a positive number, got '0'"),
         ("vlimit_text", "ka 0 vlimit big", "'vlimit' expects a positive number, got 'big'"),
-        ("unknown", "ka 0 colour red", "unknown keyword 'colour' (expected ka, kv, check or vlimit)")]:
+        ("unknown", "ka 0 colour red", "unknown keyword 'colour' (expected ka, kv, check, vlimit or fused)")]:
     ck.error(a.lmp, a.workdir, scene("1 1 1", opts, "run 0\n"), name, expect)
 ck.finish()

@@ -186,63 +186,6 @@ TEST(MorseSurface, TwoPartFormIsPointTriangleBitForBit)
   for (int r = 0; r < 7; ++r) EXPECT_GT(seen[r], 0) << "region " << r << " never sampled";
 }
 
-// point_triangles_sq (the contact's vectorised screen) is point_triangle's d^2 to a few ulp for
-// random triangles of every shape (thin, obtuse, zero-area, points in every region, on the
-// surface, far and near), each triangle in its own lane of one call; its error stays well
-// inside the 1e-9 margin the contact fix screens with
-TEST(MorseSurface, ScreenIsPointTriangleSquared)
-{
-  std::mt19937_64 rng(29);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const int n = 4000;
-  std::vector<double> t(9 * n), d2(n);
-  const double p[3] = {0.1, 0.2, -0.05};
-  double worst = 0.0;
-  int seen[7] = {0};
-  for (int q = 0; q < n; ++q) {
-    double c[3][3];
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) c[k][d] = p[d] + 2.0 * u(rng);
-    if (q % 7 == 3)    // zero area: the third corner on the first edge
-      for (int d = 0; d < 3; ++d) c[2][d] = c[0][d] + 0.37 * (c[1][d] - c[0][d]);
-    if (q % 7 == 5)    // p on the face
-      for (int d = 0; d < 3; ++d) c[2][d] = 3.0 * p[d] - c[0][d] - c[1][d];
-    if (q % 11 == 4)    // a sliver
-      for (int d = 0; d < 3; ++d) c[2][d] = c[1][d] + 1e-7 * u(rng);
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) t[(3 * k + d) * n + q] = c[k][d];
-  }
-  point_triangles_sq(p, n, t.data(), n, d2.data());
-  for (int q = 0; q < n; ++q) {
-    double c[3][3];
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) c[k][d] = t[(3 * k + d) * n + q];
-    const Closest r = point_triangle(p, c[0], c[1], c[2]);
-    seen[r.region]++;
-    // relative to the squared size of the problem (the corners' distances from p)
-    double scale = r.d * r.d;
-    for (int k = 0; k < 3; ++k)
-      scale = std::max(scale, (c[k][0] - p[0]) * (c[k][0] - p[0]) + (c[k][1] - p[1]) * (c[k][1] - p[1]) +
-                                  (c[k][2] - p[2]) * (c[k][2] - p[2]));
-    // never above the exact distance (the screen drops nothing the exact test keeps); equal for
-    // a triangle with area (a zero-area one rounds to a sliver, which point_triangle takes as
-    // a face and the screen as its edges: there the screen is the smaller, i.e. the truer)
-    EXPECT_LT((d2[q] - r.d * r.d) / scale, 1e-13) << "triangle " << q;
-    if (q % 7 == 3) continue;
-    const double err = std::fabs(d2[q] - r.d * r.d) / scale;
-    worst = std::max(worst, err);
-    EXPECT_LT(err, 1e-13) << "triangle " << q << " region " << r.region << ": screen " << d2[q]
-                          << ", exact " << r.d * r.d;
-  }
-  for (int r = 0; r < 7; ++r) EXPECT_GT(seen[r], 0) << "region " << r << " never sampled";
-  EXPECT_LT(worst, 1e-13);
-  // an exactly collinear triangle: its longest edge's distance
-  const double dg[9] = {0, 0, 0, 1, 0, 0, 0.5, 0, 0}, pd[3] = {0.3, 0.4, 0.0};    // rows a, b, c
-  double dd;
-  point_triangles_sq(pd, 1, dg, 1, &dd);
-  EXPECT_NEAR(dd, 0.16, 1e-15);
-}
-
 TEST(MorseSurface, GradientsBalanceForceAndTorque)
 {
   std::mt19937_64 rng(11);

@@ -130,6 +130,7 @@ STYLES = [
         ("kv", [("9.0e1", "nonneg", "kv")]),
         ("check", [("100", "int0", "check")]),
         ("vlimit", [("0.5", "pos", "vlimit")]),
+        ("fused", [("no", "word", "fused")]),
     ], set(), "fix cell all bloodlb/cell"),
     ("bond_coeff wlc/pow", MEMBRANE_SCENE, "bond_coeff 1", [
         ("mu0", [("6.3e-3", "pos", "mu0")]),

@@ -87,6 +87,28 @@ atom_modify sort 0 0.0
 read_dump = bloodlb.dump_columns
 
 
+def deformed_run(a, s, name, nproc, thermo_keys, during=""):
+    """The decomposition tests' run of input s (a cell_input): every vertex displaced at random,
+    `run 0` with thermo_keys (LAMMPS keywords), the forces dumped; then 400 damped steps from a
+    small random velocity (`during`: more commands for them, e.g. a fix deform) and the unwrapped
+    positions dumped. Returns dict(t0, t1: the two runs' thermo, F, X: forces and positions by ID)."""
+    s += ("displace_atoms all random 0.08 0.08 0.08 11 units box\n"
+          f"thermo_style custom step {thermo_keys}\n"
+          "thermo_modify format float %.17g\nrun 0\n"
+          f"write_dump all custom f.{name}.dump id fx fy fz modify sort id format float %.17g\n"
+          f"velocity all create 1e-3 5 loop geom\nfix nve all nve\nfix damp all viscous 0.1\n{during}"
+          "timestep 0.25\nthermo 100\nrun 400\n"
+          f"write_dump all custom x.{name}.dump id xu yu zu modify sort id format float %.17g\n")
+    if nproc == 2:
+        s = s.replace("boundary p p p", "boundary p p p\nprocessors 1 2 1")
+    out = run_lammps(a.lmp, a.workdir, s, name, np_=nproc)
+    t = thermo(out)
+    d0 = read_dump(f"{a.workdir}/f.{name}.dump")
+    d1 = read_dump(f"{a.workdir}/x.{name}.dump")
+    return dict(t0=t[0], t1=t[1], F=np.stack([d0[c] for c in ("fx", "fy", "fz")], 1),
+                X=np.stack([d1[c] for c in ("xu", "yu", "zu")], 1))
+
+
 def energies(output, key="E="):
     """Values printed by `print "E= $(pe:%.17g)"` lines, in order."""
     return [float(l.split()[1]) for l in output.splitlines() if l.startswith(key)]

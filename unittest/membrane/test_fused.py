@@ -6,13 +6,13 @@ trajectory agree to round-off, on 1 and 2 ranks; and the fused run adds nothing 
 style. Also: the reference run with kd = 0 differs (the comparison sees the term)."""
 import numpy as np
 
-from mbtest import HEALTHY, Checks, cell_input, make_mesh, parse_args, read_dump, run_lammps, thermo
+from mbtest import HEALTHY, Checks, cell_input, deformed_run, make_mesh, parse_args
 
 a = parse_args()
 ck = Checks()
 mol, rest = make_mesh(a, n=4)
 KEYS = ["PotEng", "E_angle", "f_cell", "f_cell[9]", "Pxx", "Pyy", "Pzz", "Pxy", "Pxz", "Pyz"]
-THERMO = "step pe eangle f_cell f_cell[9] pxx pyy pzz pxy pxz pyz"
+THERMO = "pe eangle f_cell f_cell[9] pxx pyy pzz pxy pxz pyz"
 CELL = f"ka {HEALTHY['ka']} kv {HEALTHY['kv']}"
 res = {}
 for nproc in (1, 2):
@@ -23,22 +23,8 @@ for nproc in (1, 2):
         p = dict(HEALTHY, kd=0.0) if variant == "nokd" else HEALTHY
         s = cell_input(mol, tilt=3.0, center=(0.2, 9.3, 0.1), rot=(30, 1, 0, 1), p=p,
                        cellopts=CELL + (" fused yes" if variant == "fused" else ""))
-        s += ("displace_atoms all random 0.08 0.08 0.08 11 units box\n"
-              f"thermo_style custom {THERMO}\nthermo_modify format float %.17g\nrun 0\n"
-              f"write_dump all custom f.{name}.dump id fx fy fz modify sort id format float %.17g\n"
-              "velocity all create 1e-3 5 loop geom\nfix nve all nve\nfix damp all viscous 0.1\n"
-              "fix shear all deform 1 xy erate 0.002 remap v\n"
-              "timestep 0.25\nthermo 100\nrun 400\n"
-              f"write_dump all custom x.{name}.dump id xu yu zu modify sort id format float %.17g\n")
-        if nproc == 2:
-            s = s.replace("boundary p p p", "boundary p p p\nprocessors 1 2 1")
-        out = run_lammps(a.lmp, a.workdir, s, name, np_=nproc)
-        t = thermo(out)
-        d0 = read_dump(f"{a.workdir}/f.{name}.dump")
-        d1 = read_dump(f"{a.workdir}/x.{name}.dump")
-        res[name] = dict(t0={k: t[0][k][0] for k in KEYS}, t1={k: t[1][k][-1] for k in KEYS},
-                         F=np.stack([d0[c] for c in ("fx", "fy", "fz")], 1),
-                         X=np.stack([d1[c] for c in ("xu", "yu", "zu")], 1))
+        r = deformed_run(a, s, name, nproc, THERMO, during="fix shear all deform 1 xy erate 0.002 remap v\n")
+        res[name] = dict(r, t0={k: r["t0"][k][0] for k in KEYS}, t1={k: r["t1"][k][-1] for k in KEYS})
 
 
 def compare(r, ref, what):

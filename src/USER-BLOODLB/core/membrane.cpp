@@ -82,33 +82,6 @@ double triangle_area(const double x1[3], const double x2[3], const double x3[3])
   return 0.5 * std::sqrt(dot(n, n));
 }
 
-double triangle_normal(const double x1[3], const double x2[3], const double x3[3], double n[3])
-{
-  double a[3], b[3];
-  sub(x2, x1, a);
-  sub(x3, x1, b);
-  cross(a, b, n);
-  return std::sqrt(dot(n, n));
-}
-
-void area_gradient_from_normal(const double n[3], double nn, const double x1[3], const double x2[3],
-                               const double x3[3], double g1[3], double g2[3], double g3[3])
-{
-  if (nn == 0.0) {
-    for (int d = 0; d < 3; ++d) g1[d] = g2[d] = g3[d] = 0.0;
-    return;
-  }
-  // dA/dx_v = (1/2) nhat x (edge opposite v, taken counter-clockwise)
-  double u[3], e[3];
-  scale(0.5 / nn, n, u);
-  sub(x3, x2, e);
-  cross(u, e, g1);
-  sub(x1, x3, e);
-  cross(u, e, g2);
-  sub(x2, x1, e);
-  cross(u, e, g3);
-}
-
 double triangle_area_gradient(const double x1[3], const double x2[3], const double x3[3],
                               double g1[3], double g2[3], double g3[3])
 {
@@ -178,21 +151,6 @@ void area_volume_forces(const AreaVolumeCoeff &c, const double x1[3], const doub
   double n[3];
   const double nn = triangle_normal(x1, x2, x3, n);
   area_volume_forces_n(c, 0.0, n, nn, x1, x2, x3, f1, f2, f3);
-}
-
-void area_volume_forces_n(const AreaVolumeCoeff &c, double dU_dA_local, const double n[3], double nn,
-                          const double x1[3], const double x2[3], const double x3[3], double f1[3],
-                          double f2[3], double f3[3])
-{
-  double a1[3], a2[3], a3[3], v1[3], v2[3], v3[3];
-  area_gradient_from_normal(n, nn, x1, x2, x3, a1, a2, a3);
-  triangle_volume_gradient(x1, x2, x3, v1, v2, v3);
-  const double dA = c.dU_dA + dU_dA_local;
-  for (int d = 0; d < 3; ++d) {
-    f1[d] = -dA * a1[d] - c.dU_dV * v1[d];
-    f2[d] = -dA * a2[d] - c.dU_dV * v2[d];
-    f3[d] = -dA * a3[d] - c.dU_dV * v3[d];
-  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -15,6 +15,10 @@
 //    theta = phi - 180 deg (wrapped into (-180, 180]), so cos(theta) = -cos(phi).
 #pragma once
 
+#include "vec3.h"
+
+#include <cmath>
+
 namespace bloodlb {
 namespace membrane {
 
@@ -53,9 +57,33 @@ double triangle_area_gradient(const double x1[3], const double x2[3], const doub
 // The same in two parts, for a pass that needs the area before the gradient (fix bloodlb/cell:
 // the totals are reduced over ranks in between): the normal n = (x2 - x1) x (x3 - x1), returning
 // |n| = twice the area; then the gradient from n and |n|. Bit for bit triangle_area_gradient.
-double triangle_normal(const double x1[3], const double x2[3], const double x3[3], double n[3]);
-void area_gradient_from_normal(const double n[3], double nn, const double x1[3], const double x2[3],
-                               const double x3[3], double g1[3], double g2[3], double g3[3]);
+// Inline, so that n stays in registers between the two (out of line, its stores and reloads
+// made fix bloodlb/cell's pass slower than one call doing both).
+inline double triangle_normal(const double x1[3], const double x2[3], const double x3[3], double n[3])
+{
+  double a[3], b[3];
+  vec3::sub(x2, x1, a);
+  vec3::sub(x3, x1, b);
+  vec3::cross(a, b, n);
+  return std::sqrt(vec3::dot(n, n));
+}
+inline void area_gradient_from_normal(const double n[3], double nn, const double x1[3], const double x2[3],
+                                      const double x3[3], double g1[3], double g2[3], double g3[3])
+{
+  if (nn == 0.0) {
+    for (int d = 0; d < 3; ++d) g1[d] = g2[d] = g3[d] = 0.0;
+    return;
+  }
+  // dA/dx_v = (1/2) nhat x (edge opposite v, taken counter-clockwise)
+  double u[3], e[3];
+  vec3::scale(0.5 / nn, n, u);
+  vec3::sub(x3, x2, e);
+  vec3::cross(u, e, g1);
+  vec3::sub(x1, x3, e);
+  vec3::cross(u, e, g2);
+  vec3::sub(x2, x1, e);
+  vec3::cross(u, e, g3);
+}
 // Signed volume of the tetrahedron (origin, x1, x2, x3): x1 . (x2 x x3) / 6. Summed over a
 // closed outward-oriented mesh it is the enclosed volume, whatever the origin, provided every
 // triangle of the cell (on every rank, for the volume and for its forces) uses the same one.
@@ -97,9 +125,20 @@ void area_volume_forces(const AreaVolumeCoeff &c, const double x1[3], const doub
 // The same from the triangle's normal and |n| (triangle_normal), with dU_dA_local added to the
 // cell's dU/dA: the local area term of the same triangle, k_d (A - A0_t) / A0_t, in one
 // gradient (dU_dA_local = 0 gives area_volume_forces bit for bit).
-void area_volume_forces_n(const AreaVolumeCoeff &c, double dU_dA_local, const double n[3], double nn,
-                          const double x1[3], const double x2[3], const double x3[3], double f1[3],
-                          double f2[3], double f3[3]);
+inline void area_volume_forces_n(const AreaVolumeCoeff &c, double dU_dA_local, const double n[3], double nn,
+                                 const double x1[3], const double x2[3], const double x3[3], double f1[3],
+                                 double f2[3], double f3[3])
+{
+  double a1[3], a2[3], a3[3], v1[3], v2[3], v3[3];
+  area_gradient_from_normal(n, nn, x1, x2, x3, a1, a2, a3);
+  triangle_volume_gradient(x1, x2, x3, v1, v2, v3);
+  const double dA = c.dU_dA + dU_dA_local;
+  for (int d = 0; d < 3; ++d) {
+    f1[d] = -dA * a1[d] - c.dU_dV * v1[d];
+    f2[d] = -dA * a2[d] - c.dU_dV * v2[d];
+    f3[d] = -dA * a3[d] - c.dU_dV * v3[d];
+  }
+}
 
 // ---------------------------------------------------------------------------------------------
 // Bending over the edge j-k shared by triangles (i,j,k) and (k,j,l), with d = theta - theta0:

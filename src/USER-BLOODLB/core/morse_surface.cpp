@@ -1,7 +1,6 @@
 #include "morse_surface.h"
 #include "vec3.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace bloodlb {
@@ -164,44 +163,6 @@ void point_triangle_finish(const double p[3], const double x0[3], const double x
   finish_from(p, x, d2, r);
 }
 
-void point_triangles_sq(const double p[3], int n, const double *t, int stride, double *d2)
-{
-  const double *ax = t, *ay = t + stride, *az = t + 2 * stride;
-  const double *bx = t + 3 * stride, *by = t + 4 * stride, *bz = t + 5 * stride;
-  const double *cx = t + 6 * stride, *cy = t + 7 * stride, *cz = t + 8 * stride;
-  const double px = p[0], py = p[1], pz = p[2];
-  // the squared distance from p to the segment from u (relative to p: -r) along e
-  auto seg = [](double rx, double ry, double rz, double ex, double ey, double ez) {
-    const double ee = ex * ex + ey * ey + ez * ez, re = rx * ex + ry * ey + rz * ez;
-    double s = ee > 0.0 ? re / ee : 0.0;
-    s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
-    const double dx = rx - s * ex, dy = ry - s * ey, dz = rz - s * ez;
-    return dx * dx + dy * dy + dz * dz;
-  };
-#pragma omp simd
-  for (int q = 0; q < n; ++q) {
-    // p relative to each corner, and the edges a->b, b->c, c->a
-    const double rax = px - ax[q], ray = py - ay[q], raz = pz - az[q];
-    const double rbx = px - bx[q], rby = py - by[q], rbz = pz - bz[q];
-    const double rcx = px - cx[q], rcy = py - cy[q], rcz = pz - cz[q];
-    const double e0x = bx[q] - ax[q], e0y = by[q] - ay[q], e0z = bz[q] - az[q];
-    const double e1x = cx[q] - bx[q], e1y = cy[q] - by[q], e1z = cz[q] - bz[q];
-    const double e2x = ax[q] - cx[q], e2y = ay[q] - cy[q], e2z = az[q] - cz[q];
-    // normal (a->b) x (a->c) = e0 x (-e2)
-    const double nx = e2y * e0z - e2z * e0y, ny = e2z * e0x - e2x * e0z, nz = e2x * e0y - e2y * e0x;
-    const double nn = nx * nx + ny * ny + nz * nz;
-    // inside the prism over the triangle: p on the inner side of each edge's plane along n
-    const double s0 = (e0y * raz - e0z * ray) * nx + (e0z * rax - e0x * raz) * ny + (e0x * ray - e0y * rax) * nz;
-    const double s1 = (e1y * rbz - e1z * rby) * nx + (e1z * rbx - e1x * rbz) * ny + (e1x * rby - e1y * rbx) * nz;
-    const double s2 = (e2y * rcz - e2z * rcy) * nx + (e2z * rcx - e2x * rcz) * ny + (e2x * rcy - e2y * rcx) * nz;
-    const double h = rax * nx + ray * ny + raz * nz;
-    const double plane = nn > 0.0 ? h * h / nn : 0.0;
-    const double edge = std::min(std::min(seg(rax, ray, raz, e0x, e0y, e0z), seg(rbx, rby, rbz, e1x, e1y, e1z)),
-                                 seg(rcx, rcy, rcz, e2x, e2y, e2z));
-    const bool inside = nn > 0.0 && s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0;
-    d2[q] = inside ? plane : edge;
-  }
-}
 
 double point_triangle_gradient(const double p[3], const double x0[3], const double x1[3],
                                const double x2[3], double gp[3], double g0[3], double g1[3], double g2[3])

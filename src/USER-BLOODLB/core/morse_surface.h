@@ -58,16 +58,6 @@ inline bool point_triangle_within(const double p[3], const double x0[3], const d
   return r.d < rc;
 }
 
-// A screen for many triangles at once, for a loop that keeps few of them: the squared distance
-// from p to each of n triangles, branch-free over the triangles so that the loop vectorises
-// (the plane's distance when p projects inside the triangle, else the nearest of its three
-// edges). Triangle q's corner k has coordinate d at t[(3 k + d) stride + q]. Equal to
-// point_triangle's d^2 up to rounding (a few ulp of the squared lengths involved), so a caller
-// keeping every triangle with d2 < rc^2 (1 + 1e-9) and deciding those with point_triangle_within
-// gets the same triangles and bits as point_triangle_within on all of them. A degenerate
-// triangle gives its edges' distance.
-void point_triangles_sq(const double p[3], int n, const double *t, int stride, double *d2);
-
 // d and its gradients: gp = dd/dp, g[k] = dd/dx_k (gp + g0 + g1 + g2 = 0)
 double point_triangle_gradient(const double p[3], const double x0[3], const double x1[3],
                                const double x2[3], double gp[3], double g0[3], double g1[3],
