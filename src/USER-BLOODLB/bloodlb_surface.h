@@ -24,10 +24,15 @@ class BloodlbSurface : protected Pointers {
   // whatever newton_bond, so exactly one rank owns it. f(tag of a, tag of c).
   template <class F> static void owned_triangles(const Atom *atom, int i, F &&f)
   {
+    owned_triangles_typed(atom, i, [&](tagint a, tagint c, int) { f(a, c); });
+  }
+  // the same, f(tag of a, tag of c, angle type)
+  template <class F> static void owned_triangles_typed(const Atom *atom, int i, F &&f)
+  {
     const tagint ti = atom->tag[i];
     for (int m = 0; m < atom->num_angle[i]; ++m)
       if (atom->angle_atom2[i][m] == ti && atom->angle_type[i][m] > 0)
-        f(atom->angle_atom1[i][m], atom->angle_atom3[i][m]);
+        f(atom->angle_atom1[i][m], atom->angle_atom3[i][m], atom->angle_type[i][m]);
   }
   // local indices v of the triangle (a, i, c), a and c at their images closest to i; false if
   // either is not on this rank
