@@ -358,7 +358,7 @@ template <class A> inline typename Arith<A>::V phase_omega(const unsigned char *
 template <class V> struct Macro {
   V rho, ux, uy, uz, u2, base, uF;
 };
-template <class A, bool SHIFT, int FMODE, class V, std::size_t... QS>
+template <class A, bool SHIFT, ForceMode FMODE, class V, std::size_t... QS>
 [[gnu::always_inline]] inline Macro<V> macro(const V (&a)[Q], V gx, V gy, V gz, std::index_sequence<QS...>)
 {
   Macro<V> m;
@@ -370,7 +370,7 @@ template <class A, bool SHIFT, int FMODE, class V, std::size_t... QS>
   else
     m.rho = sum;
   const V inv = A(1) / m.rho;
-  if constexpr (FMODE == 0) {
+  if constexpr (FMODE == ForceMode::none) {
     m.ux = jx * inv;
     m.uy = jy * inv;
     m.uz = jz * inv;
@@ -386,7 +386,7 @@ template <class A, bool SHIFT, int FMODE, class V, std::size_t... QS>
     m.base = sum - A(1.5) * m.rho * m.u2;
   else
     m.base = m.rho * (A(1) - A(1.5) * m.u2);
-  if constexpr (FMODE != 0)
+  if constexpr (FMODE != ForceMode::none)
     m.uF = m.ux * gx + m.uy * gy + m.uz * gz;
   else
     m.uF = V{};
@@ -409,13 +409,13 @@ template <class S, class A> struct RowOut {
 // Population q of the node(s): relax (BGK, Guo forcing), store, and feed the x halo and the
 // velocity output. f + omega (feq - f), not (1-omega) f + omega feq: the latter's mass is off by
 // (1-omega) + omega - 1, a systematic rounding whenever that is not exactly 0.
-template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O>
+template <int q, class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O>
 [[gnu::always_inline]] inline void relax_one(V aq, const Macro<V> &m, O omega, O pref, V gx, V gy, V gz,
                                              RowOut<S, A> &ro)
 {
   const V cu = cdot<q>(m.ux, m.uy, m.uz);
   V o;
-  if constexpr (FMODE == 0) {
+  if constexpr (FMODE == ForceMode::none) {
     o = aq + omega * (A(w[q]) * (m.base + m.rho * cu * (A(3) + A(4.5) * cu)) - aq);
   } else {
     const V cg = cdot<q>(gx, gy, gz);
@@ -471,39 +471,38 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, boo
 
 // EDGE: the node(s) may hold the row's first or last node (ro.lo, ro.hi); the vectors inside a
 // row go through a copy of the body without those branches
-template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O, std::size_t... QS>
+template <class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O, std::size_t... QS>
 [[gnu::always_inline]] inline void relax_all(const V (&a)[Q], const Macro<V> &m, O omega, O pref, V gx, V gy,
                                              V gz, RowOut<S, A> &ro, std::index_sequence<QS...>)
 {
   (relax_one<QS, S, A, FMODE, NT, VOUT, TAIL, EDGE>(a[QS], m, omega, pref, gx, gy, gz, ro), ...);
 }
 
-// Force mode FMODE: 0 none, 1 uniform, 2 per-node field; 3 chunks: the Guo body (FM 1) where
-// guo(i) (a chunk of these nodes holds force, or a uniform force is on), the force-free one (FM 0)
-// elsewhere. Where the force is zero both give the same bits (every Guo term is a product with a
+// ForceMode::chunks: the Guo body (ForceMode::uniform) where guo(i) (a chunk of these nodes holds
+// force, or a uniform force is on), the force-free one (ForceMode::none) elsewhere. Where the force is zero both give the same bits (every Guo term is a product with a
 // zero component), so the chunks change the cost, not the result. The bodies run in runs of
 // steps, each a loop of its own like the other modes' one loop: with a branch per step in one
 // loop, the Guo body's bits differed from the dense field's under a per-node rate (the compiler
 // contracted into FMAs differently; ForceChunks.SweepEqualsDenseFieldBitwise).
-template <int FMODE, class Guo, class Body>
+template <ForceMode FMODE, class Guo, class Body>
 [[gnu::always_inline]] inline void runs(int &i, int end, int step, Guo guo, Body body)
 {
-  if constexpr (FMODE == 3) {
+  if constexpr (FMODE == ForceMode::chunks) {
     while (i + step <= end) {
       if (guo(i)) {
         do {
-          body(std::integral_constant<int, 1>{});
+          body(std::integral_constant<ForceMode, ForceMode::uniform>{});
           i += step;
         } while (i + step <= end && guo(i));
       } else {
         do {
-          body(std::integral_constant<int, 0>{});
+          body(std::integral_constant<ForceMode, ForceMode::none>{});
           i += step;
         } while (i + step <= end && !guo(i));
       }
     }
   } else {
-    for (; i + step <= end; i += step) body(std::integral_constant<int, FMODE>{});
+    for (; i + step <= end; i += step) body(std::integral_constant<ForceMode, FMODE>{});
   }
 }
 
@@ -516,7 +515,7 @@ template <class S, class A, std::size_t... QS>
 
 }    // namespace
 
-template <class S, class A, int FMODE, bool NT, bool VOUT, bool PHASE>
+template <class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool PHASE>
 StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
 {
   static_assert(std::is_same_v<A, double> || Storage<S>::shifted, "float arithmetic needs shifted storage");
@@ -529,7 +528,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   const A omega = (A) fc.omega;
   const A pref = A(1) - A(0.5) * omega;
   const A omega_in = (A) fc.omega_in;
-  const bool uniform = fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0;    // (FMODE 3)
+  const bool uniform = fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0;    // (chunks)
   const int nx = n_[0], ny = n_[1], nz = n_[2];
   double rmin = 1e300, u2max = 0.0;
   long nbad = 0;
@@ -558,12 +557,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
                  pull_offset(q, (std::ptrdiff_t) sy_, (std::ptrdiff_t) sz_);
         dst[q] = reinterpret_cast<S *>(fnew_.get()) + q * stride_ + base;
       }
-      const double *fx = FMODE == 2 ? fc.field[0] + base : nullptr;
-      const double *fy = FMODE == 2 ? fc.field[1] + base : nullptr;
-      const double *fz = FMODE == 2 ? fc.field[2] + base : nullptr;
+      const double *fx = FMODE == ForceMode::field ? fc.field[0] + base : nullptr;
+      const double *fy = FMODE == ForceMode::field ? fc.field[1] + base : nullptr;
+      const double *fz = FMODE == ForceMode::field ? fc.field[2] + base : nullptr;
       const std::size_t row = (std::size_t) k * ny + j;
-      const std::uint64_t *cmask = FMODE == 3 ? fc.chunks.mask + row * fc.chunks.words : nullptr;
-      const double *cval = FMODE == 3 ? fc.chunks.value + 3 * W * fc.chunks.start[row] : nullptr;
+      const std::uint64_t *cmask = FMODE == ForceMode::chunks ? fc.chunks.mask + row * fc.chunks.words : nullptr;
+      const double *cval = FMODE == ForceMode::chunks ? fc.chunks.value + 3 * W * fc.chunks.start[row] : nullptr;
       const unsigned char *ph = PHASE ? fc.phase + base : nullptr;
       // the prefetch runs on into the next row (the next y, or the next plane's first row) rather
       // than into this row's padding and halo: on short rows (x split over ranks) the latter
@@ -596,7 +595,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         V vmin = V{} + big, vmax = V{}, vbad = V{};
         ro.last = L - 1;
         auto vector_at = [&](auto fm) __attribute__((always_inline)) {
-          constexpr int FM = decltype(fm)::value;
+          constexpr ForceMode FM = decltype(fm)::value;
           (void) fm;
           V a[Q];
           // 19 read streams are more than the hardware prefetchers follow at once: ask for each
@@ -606,12 +605,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           load_all<S, A>(src, (std::size_t) i, a, seq);
           // the force of these nodes, in double (the velocity output's) and in A
           DV gxd = DV{} + fc.g[0], gyd = DV{} + fc.g[1], gzd = DV{} + fc.g[2];
-          if constexpr (FMODE == 2) {
+          if constexpr (FMODE == ForceMode::field) {
             gxd += vload<DV>(fx + i);
             gyd += vload<DV>(fy + i);
             gzd += vload<DV>(fz + i);
           }
-          if constexpr (FMODE == 3) {
+          if constexpr (FMODE == ForceMode::chunks) {
             for (int h = 0; h < L / W; ++h)
               if (chunk_set(cmask, i / W + h)) {
                 DV cx{}, cy{}, cz{};    // zero in the lanes of the other chunk
@@ -695,7 +694,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         }
       }
       auto tail_at = [&](auto fm) __attribute__((always_inline)) {
-        constexpr int FM = decltype(fm)::value;
+        constexpr ForceMode FM = decltype(fm)::value;
           (void) fm;
         // the row's last nx % L nodes go through the same body on broadcast lanes: the
         // compiler contracts a*b+c into FMAs differently in a scalar copy of the body, and a
@@ -704,12 +703,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         V a[Q];
         for (int q = 0; q < Q; ++q) a[q] = V{} + scalar_a<S, A>(src[q][i], w[q]);
         double sgx = fc.g[0], sgy = fc.g[1], sgz = fc.g[2];
-        if constexpr (FMODE == 2) {
+        if constexpr (FMODE == ForceMode::field) {
           sgx += fx[i];
           sgy += fy[i];
           sgz += fz[i];
         }
-        if constexpr (FMODE == 3) {
+        if constexpr (FMODE == ForceMode::chunks) {
           const int lane = i % W;
           if (chunk_set(cmask, i / W)) {
             sgx += cval[lane];
@@ -754,14 +753,14 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   return st;
 }
 
-template <class S, class A, int FMODE, bool NT, bool PHASE>
+template <class S, class A, ForceMode FMODE, bool NT, bool PHASE>
 StepStats Lattice::sweep_with(const Forcing &fc, const VelocityOut *vo)
 {
   return vo ? sweep<S, A, FMODE, NT, true, PHASE>(fc, vo) : sweep<S, A, FMODE, NT, false, PHASE>(fc, nullptr);
 }
 
 // the contrast is chosen once per sweep: without a phase field the kernel is the one-rate one
-template <class S, class A, int FMODE, bool NT>
+template <class S, class A, ForceMode FMODE, bool NT>
 StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
 {
   return fc.phase ? sweep_with<S, A, FMODE, NT, true>(fc, vo) : sweep_with<S, A, FMODE, NT, false>(fc, vo);
@@ -769,12 +768,12 @@ StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
 
 template <class S, class A> StepStats Lattice::sweep_precision(const Forcing &fc, const VelocityOut *vo)
 {
-  if (fc.chunks.mask) return nt_ ? sweep_phase<S, A, 3, true>(fc, vo) : sweep_phase<S, A, 3, false>(fc, vo);
+  if (fc.chunks.mask) return nt_ ? sweep_phase<S, A, ForceMode::chunks, true>(fc, vo) : sweep_phase<S, A, ForceMode::chunks, false>(fc, vo);
   if (fc.field[0] || fc.field[1] || fc.field[2])
-    return nt_ ? sweep_phase<S, A, 2, true>(fc, vo) : sweep_phase<S, A, 2, false>(fc, vo);
+    return nt_ ? sweep_phase<S, A, ForceMode::field, true>(fc, vo) : sweep_phase<S, A, ForceMode::field, false>(fc, vo);
   if (fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0)
-    return nt_ ? sweep_phase<S, A, 1, true>(fc, vo) : sweep_phase<S, A, 1, false>(fc, vo);
-  return nt_ ? sweep_phase<S, A, 0, true>(fc, vo) : sweep_phase<S, A, 0, false>(fc, vo);
+    return nt_ ? sweep_phase<S, A, ForceMode::uniform, true>(fc, vo) : sweep_phase<S, A, ForceMode::uniform, false>(fc, vo);
+  return nt_ ? sweep_phase<S, A, ForceMode::none, true>(fc, vo) : sweep_phase<S, A, ForceMode::none, false>(fc, vo);
 }
 
 int Lattice::chunk_width() { return W; }

@@ -90,6 +90,12 @@ struct Forcing {
   double omega_in = 1.0;
 };
 
+// How a sweep applies force, chosen once per sweep from its Forcing (a template parameter of the
+// kernel, so the unused terms are compiled out): none; a uniform force; a per-node field; force
+// chunks (the uniform body on the chunks that hold force and wherever a uniform force is on, the
+// force-free body elsewhere).
+enum class ForceMode { none, uniform, field, chunks };
+
 // Optional output of the sweep: the fluid velocity of the new state at every interior node,
 // written while the node is in registers, so particle coupling needs no second pass over the
 // populations. It is u = (J* - F/2) * (scale/rho*) of the stored post-collision populations
@@ -215,11 +221,11 @@ class Lattice {
   template <bool PACK> void face_copy(int dim, int layer, int sign, const double *in, double *out) const;
   template <class S> S *fs(int q) const { return reinterpret_cast<S *>(f_.get()) + q * stride_; }
   // S: storage type, A: arithmetic type
-  template <class S, class A, int FMODE, bool NT, bool VOUT, bool PHASE>
+  template <class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool PHASE>
   StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
-  template <class S, class A, int FMODE, bool NT, bool PHASE>
+  template <class S, class A, ForceMode FMODE, bool NT, bool PHASE>
   StepStats sweep_with(const Forcing &forcing, const VelocityOut *vout);
-  template <class S, class A, int FMODE, bool NT> StepStats sweep_phase(const Forcing &forcing, const VelocityOut *vout);
+  template <class S, class A, ForceMode FMODE, bool NT> StepStats sweep_phase(const Forcing &forcing, const VelocityOut *vout);
   template <class S, class A> StepStats sweep_precision(const Forcing &forcing, const VelocityOut *vout);
 
  public:
