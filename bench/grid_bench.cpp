@@ -56,7 +56,7 @@ int main(int argc, char **argv)
     MPI_Finalize();
     return 1;
   };
-  if (argc < 8) return fail("usage: grid_bench nx ny nz steps rounds fp64|fp32|fp32x AxBxC [AxBxC ...]");
+  if (argc < 8) return fail("usage: grid_bench nx ny nz steps rounds fp64|fp32|fp32x|fp16 AxBxC [AxBxC ...]");
   const int N[3] = {std::atoi(argv[1]), std::atoi(argv[2]), std::atoi(argv[3])};
   const int steps = std::atoi(argv[4]), rounds = std::atoi(argv[5]);
   if (N[0] < 1 || N[1] < 1 || N[2] < 1 || steps < 1 || rounds < 1)
@@ -68,8 +68,10 @@ int main(int argc, char **argv)
     prec = Precision::FP32;
   else if (!std::strcmp(argv[6], "fp32x"))
     prec = Precision::FP32X;
+  else if (!std::strcmp(argv[6], "fp16"))
+    prec = Precision::FP16;
   else
-    return fail("precision must be fp64, fp32 or fp32x");
+    return fail("precision must be fp64, fp32, fp32x or fp16");
   std::vector<std::string> names;
   std::vector<std::unique_ptr<DistributedLattice>> grids;
   for (int a = 7; a < argc; ++a) {

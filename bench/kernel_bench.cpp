@@ -1,5 +1,5 @@
-// The fluid kernel alone (core, no MPI, no LAMMPS), FP64 against FP32 storage (double arithmetic)
-// and FP32X (float arithmetic), alternating in one process and timed in thread CPU time, so a shared machine's time slicing drops out (memory
+// The fluid kernel alone (core, no MPI, no LAMMPS), FP64 against FP32 storage (double arithmetic),
+// FP32X (float arithmetic) and FP16 (binary16 storage, float arithmetic), alternating in one process and timed in thread CPU time, so a shared machine's time slicing drops out (memory
 // contention does not). A block that fits in the caches gives the kernel's compute ceiling; a
 // large one adds the memory traffic. The "sweep" line times stream_collide alone, without the
 // periodic halo fill (which dominates small blocks). Usage: kernel_bench nx ny nz steps rounds; by hand
@@ -26,13 +26,15 @@ int main(int argc, char **argv)
     std::fprintf(stderr, "kernel_bench: every argument must be a positive integer\n");
     return 1;
   }
-  Lattice fp64(nx, ny, nz), fp32(nx, ny, nz, Precision::FP32), fp32x(nx, ny, nz, Precision::FP32X);
-  Lattice *lat[3] = {&fp64, &fp32, &fp32x};
+  constexpr int NP = 4;
+  Lattice fp64(nx, ny, nz), fp32(nx, ny, nz, Precision::FP32), fp32x(nx, ny, nz, Precision::FP32X),
+      fp16(nx, ny, nz, Precision::FP16);
+  Lattice *lat[NP] = {&fp64, &fp32, &fp32x, &fp16};
   Forcing fc;
   fc.omega = 1.0 / 0.8;
-  double best[3] = {0.0, 0.0, 0.0}, best_sweep[3] = {0.0, 0.0, 0.0};
+  double best[NP] = {}, best_sweep[NP] = {};
   for (int r = 0; r < rounds; ++r)
-    for (int p = 0; p < 3; ++p) {
+    for (int p = 0; p < NP; ++p) {
       Lattice &L = *lat[p];
       L.set_x_wrap(true);    // one block holding the periodic x extent, as on one rank
       L.stream_collide(fc);
@@ -49,12 +51,15 @@ int main(int argc, char **argv)
       best[p] = std::max(best[p], updates / (cpu_seconds() - t0));
       best_sweep[p] = std::max(best_sweep[p], updates / t_sweep);
     }
-  std::printf("kernel %dx%dx%d: fp64_cpu_mlups=%.1f fp32_cpu_mlups=%.1f fp32x_cpu_mlups=%.1f ratio=%.2f "
-              "ratio_x=%.2f streaming_stores=%d/%d/%d\n",
-              nx, ny, nz, best[0], best[1], best[2], best[1] / best[0], best[2] / best[0],
-              (int) fp64.streaming_stores(), (int) fp32.streaming_stores(), (int) fp32x.streaming_stores());
-  std::printf("sweep %dx%dx%d: fp64_cpu_mlups=%.1f fp32_cpu_mlups=%.1f fp32x_cpu_mlups=%.1f ratio=%.2f ratio_x=%.2f\n",
-              nx, ny, nz, best_sweep[0], best_sweep[1], best_sweep[2], best_sweep[1] / best_sweep[0],
-              best_sweep[2] / best_sweep[0]);
+  // ratio: fp32 / fp64, ratio_x: fp32x / fp64, ratio_h: fp16 / fp64, ratio_h_x: fp16 / fp32x
+  std::printf("kernel %dx%dx%d: fp64_cpu_mlups=%.1f fp32_cpu_mlups=%.1f fp32x_cpu_mlups=%.1f fp16_cpu_mlups=%.1f "
+              "ratio=%.2f ratio_x=%.2f ratio_h=%.2f ratio_h_x=%.2f streaming_stores=%d/%d/%d/%d\n",
+              nx, ny, nz, best[0], best[1], best[2], best[3], best[1] / best[0], best[2] / best[0], best[3] / best[0],
+              best[3] / best[2], (int) fp64.streaming_stores(), (int) fp32.streaming_stores(),
+              (int) fp32x.streaming_stores(), (int) fp16.streaming_stores());
+  std::printf("sweep %dx%dx%d: fp64_cpu_mlups=%.1f fp32_cpu_mlups=%.1f fp32x_cpu_mlups=%.1f fp16_cpu_mlups=%.1f "
+              "ratio=%.2f ratio_x=%.2f ratio_h=%.2f ratio_h_x=%.2f\n",
+              nx, ny, nz, best_sweep[0], best_sweep[1], best_sweep[2], best_sweep[3], best_sweep[1] / best_sweep[0],
+              best_sweep[2] / best_sweep[0], best_sweep[3] / best_sweep[0], best_sweep[3] / best_sweep[2]);
   return 0;
 }

@@ -22,7 +22,7 @@ repeated (--repeat) and the fastest counts, as this shared VM has shown 30% swin
 identical runs; the slowest is kept in the CSV to show the spread, and a case in which
 another process took CPU from a LAMMPS run is flagged on stderr. roofline_fraction compares
 with a bandwidth-bound D3Q19 step: 19 doubles read + 19 written = 304 bytes per node update
-(152 in FP32; the CSV has the reduced precisions' roofline fractions too).
+(152 in FP32, 76 in FP16; the CSV has the reduced precisions' roofline fractions too).
 All numbers go to <build-dir>/bench/fluid.csv; inputs and logs to <build-dir>/bench/fluid_runs/.
 """
 
@@ -39,7 +39,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO / "python"))
 import bloodlb  # noqa: E402  (the MPI environment, shared with the tests and examples)
-BYTES_PER_VALUE = {"fp64": 8, "fp32": 4, "fp32x": 4}
+BYTES_PER_VALUE = {"fp64": 8, "fp32": 4, "fp32x": 4, "fp16": 2}
 BYTES_PER_NODE_UPDATE = 19 * BYTES_PER_VALUE["fp64"] * 2
 # 2-rank cases on each processor grid: name_npP_AxBxC sets `processors A B C` (without it,
 # LAMMPS picks the grid)
@@ -256,7 +256,7 @@ def main():
                     help="comma-separated NXxNYxNZ_npN list (default: %(default)s)")
     ap.add_argument("--baseline", type=Path,
                     help="another lmp (e.g. main's) whose FP64 runs alternate with this build's: before/after")
-    ap.add_argument("--precisions", default="fp32,fp32x",
+    ap.add_argument("--precisions", default="fp32,fp32x,fp16",
                     help="comma-separated reduced precisions measured against fp64, or 'none' "
                          "(default: %(default)s)")
     ap.add_argument("--repeat", type=int,

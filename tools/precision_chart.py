@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Accuracy of fix bloodlb/fluid's population precisions (`precision fp64|fp32|fp32x`) against their
+"""Accuracy of fix bloodlb/fluid's population precisions (`precision fp64|fp32|fp32x|fp16`) against their
 speed, for doc/benchmarks.rst and doc/img/precision.png. Each point is a LAMMPS run in lattice
 units, measured against an exact answer:
   couette - Lees-Edwards Couette flow (4x16x4, tau 1, 3000 steps) at image velocities U from
@@ -13,8 +13,9 @@ units, measured against an exact answer:
 Speed comes from the fluid benchmark's CSV (bench/run_fluid.py, build/bench/fluid.csv) if it is
 there. Prints a table (the numbers of the doc) and draws the figure.
 Usage: precision_chart.py --lmp build/lmp [--out doc/img/precision.png] [--steps 1000000]
-       precision_chart.py --replot <workdir>   (redraw from a run's results.json, e.g. with a
-                                               newer benchmark CSV)"""
+       precision_chart.py --replot <workdir>[,<workdir>...]   (redraw from runs' results.json,
+                      e.g. with a newer benchmark CSV, or from runs of subsets of the precisions
+                      made side by side with --precisions: together they must hold every one)"""
 import argparse
 import csv
 import json
@@ -28,7 +29,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from bloodlb import HEADER, box, run_lammps, thermo  # noqa: E402
 from vti import read_vti  # noqa: E402
 
-PRECISIONS = ["fp64", "fp32", "fp32x"]
+PRECISIONS = ["fp64", "fp32", "fp32x", "fp16"]
+ALL = list(PRECISIONS)
 COUETTE_U = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
 WAVE_A = [1e-2, 1e-4, 1e-6, 1e-8]
 
@@ -110,7 +112,7 @@ def speeds(path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--lmp")
-    ap.add_argument("--replot", help="workdir of an earlier run: redraw from its results.json")
+    ap.add_argument("--replot", help="workdir(s) of earlier runs, comma-separated: redraw from their results.json")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "doc", "img", "precision.png"))
     ap.add_argument("--steps", type=int, default=1000000, help="steps of the drift runs (default %(default)s)")
     ap.add_argument("--bench-csv", default=os.path.join(os.path.dirname(__file__), "..", "build", "bench", "fluid.csv"))
@@ -122,8 +124,16 @@ def main():
     if any(p not in PRECISIONS for p in run_precs):
         sys.exit(f"precision_chart: --precisions takes some of {','.join(PRECISIONS)}")
     if a.replot:
-        with open(os.path.join(a.replot, "results.json")) as f:
-            saved = json.load(f)
+        saved = {}
+        for d in a.replot.split(","):
+            with open(os.path.join(d, "results.json")) as f:
+                part = json.load(f)
+            if saved and part["steps"] != saved["steps"]:
+                sys.exit(f"precision_chart: {d} ran {part['steps']} drift steps, the others {saved['steps']}")
+            saved.update(part)
+        missing = [p for p in PRECISIONS if p not in saved]
+        if missing:
+            sys.exit(f"precision_chart: no results for {','.join(missing)} in {a.replot}")
         a.steps = saved["steps"]
         res = {p: {"couette": saved[p]["couette"], "wave": saved[p]["wave"],
                    "drift": tuple(np.array(v) for v in saved[p]["drift"])} for p in PRECISIONS}
@@ -162,14 +172,14 @@ def main():
         print("speed (bench/run_fluid.py, MLUPS):")
         for case, d in sp.items():
             print(f"  {case}: " + ", ".join(f"{p} {v:.1f}" for p, v in d.items()))
-    if len(PRECISIONS) < 3:
+    if PRECISIONS != ALL:
         return
 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 4, figsize=(17, 4))
-    mk = {"fp64": "o-", "fp32": "s-", "fp32x": "^-"}
+    mk = {"fp64": "o-", "fp32": "s-", "fp32x": "^-", "fp16": "D-"}
     for p in PRECISIONS:
         ax[0].loglog(COUETTE_U, np.maximum(res[p]["couette"], 1e-17), mk[p], label=p)
         ax[1].loglog(WAVE_A, np.maximum(res[p]["wave"], 1e-17), mk[p], label=p)
@@ -183,7 +193,8 @@ def main():
     # the error is the dispersion relation's own truncation (same in both): a decade-wide axis
     # would show noise of 1e-8 as structure
     ax[1].set(xlabel="wave amplitude A (lattice units)", ylabel="|rate / dispersion - 1|",
-              title="shear-wave viscosity", ylim=(1e-8, 1e-4))
+              title="shear-wave viscosity",
+              ylim=(1e-8, max(1e-4, 3 * max(max(res[p]["wave"]) for p in PRECISIONS))))
     ax[2].set(xlabel="steps", ylabel="drift", title="conservation, sheared 16^3")
     for x in ax[:3]:
         x.legend(fontsize=8)

@@ -245,8 +245,8 @@ void FixBloodlbFluid::parse(int narg, char **arg)
       vtk_prefix_ = arg[iarg + 2];
       iarg += 3;
     } else if (strcmp(key, "precision") == 0) {
-      p.need(iarg, narg, arg, 1, "fp64|fp32|fp32x");
-      precision_ = (bloodlb::Precision) p.choice(key, arg[iarg + 1], {"fp64", "fp32", "fp32x"});
+      p.need(iarg, narg, arg, 1, "fp64|fp32|fp32x|fp16");
+      precision_ = (bloodlb::Precision) p.choice(key, arg[iarg + 1], {"fp64", "fp32", "fp32x", "fp16"});
       iarg += 2;
     } else if (strcmp(key, "mach") == 0) {
       p.need(iarg, narg, arg, 1, "Ma");
@@ -900,14 +900,16 @@ void FixBloodlbFluid::write_vtk()
 ------------------------------------------------------------------------- */
 
 namespace {
-// meta of the section: N_x N_y N_z dx tau rho0 dt precision (0 fp64, 1 fp32, 2 fp32x). The
-// populations are the stored values (f, or f - w_q in fp32 and fp32x) as doubles: exact, so a run
-// continues bit for bit.
+// meta of the section: N_x N_y N_z dx tau rho0 dt precision (0 fp64, 1 fp32, 2 fp32x, 3 fp16).
+// The populations are the stored values (f, f - w_q in fp32 and fp32x, 2^15 (f - w_q) in fp16) as
+// doubles: exact, so a run continues bit for bit.
 constexpr int RESTART_META = 8;
-const char *PRECISION_NAME[3] = {"fp64", "fp32", "fp32x"};
+const char *PRECISION_NAME[4] = {"fp64", "fp32", "fp32x", "fp16"};
 const char *precision_name(double code)
 {
-  return code == 1.0 ? PRECISION_NAME[1] : code == 2.0 ? PRECISION_NAME[2] : PRECISION_NAME[0];
+  for (int p = 1; p < 4; ++p)
+    if (code == (double) p) return PRECISION_NAME[p];
+  return PRECISION_NAME[0];
 }
 }
 
@@ -966,8 +968,8 @@ void FixBloodlbFluid::restart(char *buf)
                       "timestep {}; its lattice velocities would mean a flow {:.6g} times as fast: "
                       "define the fix with timestep {} and change it between runs", who, h[6],
                update->dt, h[6] / update->dt, h[6]);
-  // another precision's stored values are not this one's (fp32 and fp32x store f - w_q, and
-  // compute differently) and fp64 -> fp32 cannot be exact: the state continues only in the
+  // another precision's stored values are not this one's (fp32, fp32x and fp16 store f - w_q,
+  // fp16 scaled, and compute differently) and fp64 -> fp32 cannot be exact: the state continues only in the
   // precision it was written in
   if (h[7] != (double) precision_)
     error->all(FLERR, "{}: the restart state was written with 'precision {}', the fix is defined with "

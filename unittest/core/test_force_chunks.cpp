@@ -46,7 +46,7 @@ TEST(ForceChunks, SweepEqualsDenseFieldBitwise)
   // FP32X's vectors hold two chunks each (either, both or neither flagged) and its tail whole
   // chunks too.
   for (int nx : {13, 16, 600})
-    for (Precision prec : {Precision::FP64, Precision::FP32, Precision::FP32X})
+    for (Precision prec : {Precision::FP64, Precision::FP32, Precision::FP32X, Precision::FP16})
       for (int variant = 0; variant < 4; ++variant) {
         const bool uniform = variant & 1, phase = variant & 2;
         const int ny = nx == 600 ? 3 : 5, nz = 4;
@@ -241,7 +241,7 @@ TEST(ForceChunks, InterleavedVelocityOutputEqualsScalarStores)
   // streamed when its rows are on 64-byte lines; the values must be those of per-component
   // scalar stores into the same positions (three arrays with stride 3, the generic path).
   for (int nx : {13, 16, 40})
-    for (Precision prec : {Precision::FP64, Precision::FP32, Precision::FP32X})
+    for (Precision prec : {Precision::FP64, Precision::FP32, Precision::FP32X, Precision::FP16})
     for (int nt = 0; nt < 2; ++nt) {
       const int ny = 4, nz = 3;
       Lattice A(nx, ny, nz, prec), B(nx, ny, nz, prec);

@@ -1,6 +1,7 @@
-// Reduced-precision population storage: the conversion f <-> stored value, and one FP32 step
-// against FP64 from the same state.
+// Reduced-precision population storage: the conversion f <-> stored value, and one FP32, FP32X
+// and FP16 step against FP64 from the same state.
 #include "lattice.h"
+#include "lees_edwards.h"
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,52 @@ TEST(Precision, BytesPerUpdate)
   EXPECT_EQ(Lattice(4, 4, 4).bytes_per_update(), 304u);
   EXPECT_EQ(Lattice(4, 4, 4, Precision::FP32).bytes_per_update(), 152u);
   EXPECT_THROW(Lattice(4, 4, 4, Precision::FP32).f(0), std::logic_error);
+  EXPECT_EQ(Lattice(4, 4, 4, Precision::FP16).bytes_per_update(), 76u);
+  EXPECT_THROW(Lattice(4, 4, 4, Precision::FP16).f(0), std::logic_error);
+}
+
+// binary16 holds 2^15 (f - w): every deviation from 2^-29 (the scaled normals' start) up to 2
+// comes back within the half's and the float's relative rounding, 2^-11 + 2^-24 of itself; below
+// that the half's subnormal spacing, 2^-24 scaled back, 2^-39 absolute. Without the scale every
+// deviation below 6e-5 would be subnormal, rounded to 6e-8 absolute: the bound below would fail.
+TEST(Precision, HalfStorageConversion)
+{
+  using H = Storage<_Float16>;
+  const double rel = std::ldexp(1.0, -11) + std::ldexp(1.0, -24), abs_sub = std::ldexp(1.0, -40);
+  std::mt19937 gen(4);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int q = 0; q < Q; ++q) {
+    EXPECT_EQ((float) H::from_f(w[q], w[q]), 0.0f);
+    EXPECT_EQ(H::to_f((_Float16) 0.0f, w[q]), w[q]);
+    for (int n = 0; n < 2000; ++n) {
+      const double dev = std::pow(10.0, -10.0 * std::fabs(U(gen))) * U(gen);    // 1e-10 .. 1
+      const double f = w[q] + dev;
+      const double back = H::to_f(H::from_f(f, w[q]), w[q]);
+      const double bound = rel * std::fabs(f - w[q]) + abs_sub + 0.5 * DBL_EPSILON * std::fabs(f);
+      ASSERT_LE(std::fabs(back - f), bound) << "q " << q << " f - w " << dev;
+      // the float arithmetic's deviation comes back the same way, and from_dev is from_f's rounding
+      const float a = (float) (f - w[q]);
+      EXPECT_EQ((float) H::from_dev(a), (float) H::from_f(f, w[q]));
+      EXPECT_EQ((double) H::dev(H::from_dev(a)) + w[q], H::to_f(H::from_dev(a), w[q]));
+    }
+  }
+  // through a lattice: stored values are exact both ways (restart files, halo messages), and a
+  // stored value is the scaled deviation
+  Lattice L(5, 4, 3, Precision::FP16), M(5, 4, 3, Precision::FP16);
+  randomise(L, 12);
+  for (int q = 0; q < Q; ++q)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 5; ++i) M.set_stored(q, M.idx(i, j, k), L.stored(q, L.idx(i, j, k)));
+  for (int q = 0; q < Q; ++q)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 5; ++i) {
+          const std::size_t id = L.idx(i, j, k);
+          EXPECT_EQ(M.stored(q, id), L.stored(q, id));
+          EXPECT_EQ(M.population(q, id), L.population(q, id));
+          EXPECT_EQ(L.population(q, id), w[q] + L.stored(q, id) / 32768.0);
+        }
 }
 
 TEST(Precision, StorageConversion)
@@ -212,11 +259,71 @@ TEST(Precision, FloatArithmeticWithinRoundingBound)
   }
 }
 
-// The sweep's velocity output is the velocity of what is stored: in FP32 and FP32X, of the rounded
-// values, computed in double as velocity_from_moments() does
+// FP16 computes as FP32X and rounds the result once more, to binary16: from the same deviations
+// (FP32X's floats set to the halves' values, exact) one step of each, on a Lees-Edwards sheared
+// block with force, must give FP16 = half(2^15 FP32X) bit for bit, vectors and tail alike. Against
+// FP64 from the same populations that makes the error the FP32X bound (64 u D, u = 2^-24, see
+// above) plus the half's rounding of the result, 2^-11 of |f - w| (and of that bound), plus the
+// subnormal spacing 2^-40.
+TEST(Precision, HalfStepIsFloatStepRoundedOnce)
+{
+  const double u = 0.5 * FLT_EPSILON, uh = std::ldexp(1.0, -11), sub = std::ldexp(1.0, -40);
+  for (int fmode = 0; fmode < 4; ++fmode) {
+    const int nx = 37, ny = 6, nz = 5;    // two 16-lane vectors and a tail of 5 per row
+    Lattice LH(nx, ny, nz, Precision::FP16), LX(nx, ny, nz, Precision::FP32X), L64(nx, ny, nz);
+    randomise(LH, 41 + fmode);
+    // sheared: the y halos are Lees-Edwards images (offset 1.3 nodes, image velocity 0.02), made
+    // once in FP16 and copied with the interior, so that all three start from the same values
+    std::vector<double> scratch;
+    exchange_periodic_le(LH, 1.3, 0.02, scratch);
+    for (int q = 0; q < Q; ++q)
+      for (int k = -1; k <= nz; ++k)
+        for (int j = -1; j <= ny; ++j)
+          for (int i = -1; i <= nx; ++i) {
+            LX.set_stored(q, LX.idx(i, j, k), LH.stored(q, LH.idx(i, j, k)) / 32768.0);
+            L64.set_population(q, L64.idx(i, j, k), LH.population(q, LH.idx(i, j, k)));
+          }
+    StepInputs inh(LH, fmode), inx(LX, fmode), in64(L64, fmode);
+    std::vector<double> D((std::size_t) nx * ny * nz, 0.0);
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          double s = 0.0;    // the pulled deviations, halos included, and the force
+          for (int q = 0; q < Q; ++q)
+            s += std::fabs(L64.population(q, L64.idx(i - c[q][0], j - c[q][1], k - c[q][2])) - w[q]);
+          for (int d = 0; d < 3; ++d)
+            s += std::fabs(in64.fc.g[d] + (in64.fc.field[d] ? in64.fc.field[d][L64.idx(i, j, k)] : 0.0));
+          D[((std::size_t) k * ny + j) * nx + i] = s;
+        }
+    LH.stream_collide(inh.fc);
+    LX.stream_collide(inx.fc);
+    L64.stream_collide(in64.fc);
+    double worst = 0.0;
+    for (int q = 0; q < Q; ++q)
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) {
+            const std::size_t ih = LH.idx(i, j, k);
+            const _Float16 want = Storage<_Float16>::from_dev((float) LX.stored(q, LX.idx(i, j, k)));
+            ASSERT_EQ(LH.stored(q, ih), (double) (float) want)
+                << "fmode " << fmode << " q " << q << " node " << i << " " << j << " " << k;
+            const double f64 = L64.population(q, L64.idx(i, j, k)), fh = LH.population(q, ih);
+            const double bx = 64 * u * D[((std::size_t) k * ny + j) * nx + i];
+            const double bound = bx + uh * (std::fabs(f64 - w[q]) + bx) + sub;
+            ASSERT_LE(std::fabs(fh - f64), bound)
+                << "fmode " << fmode << " q " << q << " node " << i << " " << j << " " << k;
+            worst = std::max(worst, std::fabs(fh - f64) / bound);
+          }
+    EXPECT_GT(worst, 0.0) << "FP16 rounded nothing: the test would not see a wrong type";
+    std::printf("[ measured ] fmode %d: worst FP16 error / bound %.3f\n", fmode, worst);
+  }
+}
+
+// The sweep's velocity output is the velocity of what is stored: in FP32, FP32X and FP16, of the
+// rounded values, computed in double as velocity_from_moments() does
 TEST(Precision, VelocityOutputOfStoredState)
 {
-  for (Precision p : {Precision::FP32, Precision::FP32X}) {
+  for (Precision p : {Precision::FP32, Precision::FP32X, Precision::FP16}) {
     const int nx = 37, ny = 4, nz = 3;    // vectors and a tail in both
     Lattice L(nx, ny, nz, p);
     randomise(L, 21);

@@ -39,7 +39,7 @@ Lattice::Lattice(int nx, int ny, int nz, Precision precision) : n_{nx, ny, nz}, 
 {
   if (nx < 1 || ny < 1 || nz < 1) throw std::invalid_argument("lattice block needs >= 1 node per direction");
   // rows padded so every interior row starts on a 64-byte line (x halo at xpad_ - 1): 8 values
-  // in FP64, 16 in the float storages (one 64-byte vector store per line)
+  // in FP64, 16 in the float storages (one 64-byte vector store per line), 32 in FP16
   xpad_ = (int) (64 / bytes_per_value(prec_));
   const std::size_t line = (std::size_t) xpad_;
   sy_ = (((std::size_t) nx + line + 1 + line - 1) / line) * line;
@@ -82,18 +82,23 @@ double *Lattice::f64(int q) const
   return fs<double>(q);
 }
 
+template <class Fn> decltype(auto) Lattice::with_storage(Fn &&fn) const
+{
+  switch (prec_) {
+    case Precision::FP64: return fn(double{});
+    case Precision::FP16: return fn(_Float16{});
+    default: return fn(float{});
+  }
+}
+
 double Lattice::population(int q, std::size_t id) const
 {
-  if (prec_ != Precision::FP64) return Storage<float>::to_f(fs<float>(q)[id], w[q]);
-  return fs<double>(q)[id];
+  return with_storage([&](auto t) { return Storage<decltype(t)>::to_f(fs<decltype(t)>(q)[id], w[q]); });
 }
 
 void Lattice::set_halo_population(int q, std::size_t id, double v)
 {
-  if (prec_ != Precision::FP64)
-    fs<float>(q)[id] = Storage<float>::from_f(v, w[q]);
-  else
-    fs<double>(q)[id] = v;
+  with_storage([&](auto t) { fs<decltype(t)>(q)[id] = Storage<decltype(t)>::from_f(v, w[q]); });
 }
 
 void Lattice::set_population(int q, std::size_t id, double v)
@@ -103,9 +108,28 @@ void Lattice::set_population(int q, std::size_t id, double v)
   set_halo_population(q, id, v);
 }
 
+namespace {
+// a double holding a stored value -> that value; via float for binary16 (exact for a value that
+// came from one, and one hardware conversion each instead of a library call)
+template <class S> inline S from_stored(double v)
+{
+  if constexpr (std::is_same_v<S, _Float16>)
+    return (S) (float) v;
+  else
+    return (S) v;
+}
+template <class S> inline double as_stored(S s)
+{
+  if constexpr (std::is_same_v<S, _Float16>)
+    return (double) (float) s;
+  else
+    return (double) s;
+}
+}    // namespace
+
 double Lattice::stored(int q, std::size_t id) const
 {
-  return prec_ != Precision::FP64 ? (double) fs<float>(q)[id] : fs<double>(q)[id];
+  return with_storage([&](auto t) { return as_stored(fs<decltype(t)>(q)[id]); });
 }
 
 void Lattice::set_stored(int q, std::size_t id, double v)
@@ -117,10 +141,7 @@ void Lattice::set_stored(int q, std::size_t id, double v)
 
 void Lattice::set_halo_stored(int q, std::size_t id, double v)
 {
-  if (prec_ != Precision::FP64)
-    fs<float>(q)[id] = (float) v;
-  else
-    fs<double>(q)[id] = v;
+  with_storage([&](auto t) { fs<decltype(t)>(q)[id] = from_stored<decltype(t)>(v); });
 }
 
 void Lattice::moments(std::size_t id, double &rho, double j[3]) const
@@ -201,26 +222,44 @@ typedef double vd __attribute__((vector_size(64)));
 typedef float vfh __attribute__((vector_size(32)));
 typedef float vfw __attribute__((vector_size(64)));
 typedef double vdw __attribute__((vector_size(128)));
+typedef _Float16 vhw __attribute__((vector_size(32)));
 inline void store_nt(double *p, vd v) { _mm512_stream_pd(p, (__m512d) v); }
 inline void store_nt(float *p, vfh v) { _mm256_stream_ps(p, (__m256) v); }
 inline void store_nt(float *p, vfw v) { _mm512_stream_ps(p, (__m512) v); }
+inline void store_nt(_Float16 *p, vhw v) { _mm256_stream_si256(reinterpret_cast<__m256i *>(p), (__m256i) v); }
+// GCC 12 converts _Float16 vectors lane by lane: the AVX-512F instructions do all 16 at once
+inline vfw half_to_float(vhw v) { return (vfw) _mm512_cvtph_ps((__m256i) v); }
+inline vhw float_to_half(vfw v) { return (vhw) _mm512_cvtps_ph((__m512) v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
 #elif defined(__AVX__)
 constexpr int W = 4;
 typedef double vd __attribute__((vector_size(32)));
 typedef float vfh __attribute__((vector_size(16)));
 typedef float vfw __attribute__((vector_size(32)));
 typedef double vdw __attribute__((vector_size(64)));
+typedef _Float16 vhw __attribute__((vector_size(16)));
 inline void store_nt(double *p, vd v) { _mm256_stream_pd(p, (__m256d) v); }
 inline void store_nt(float *p, vfh v) { _mm_stream_ps(p, (__m128) v); }
 inline void store_nt(float *p, vfw v) { _mm256_stream_ps(p, (__m256) v); }
+inline void store_nt(_Float16 *p, vhw v) { _mm_stream_si128(reinterpret_cast<__m128i *>(p), (__m128i) v); }
+#if defined(__F16C__)
+inline vfw half_to_float(vhw v) { return (vfw) _mm256_cvtph_ps((__m128i) v); }
+inline vhw float_to_half(vfw v) { return (vhw) _mm256_cvtps_ph((__m256) v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
+#else
+inline vfw half_to_float(vhw v) { return __builtin_convertvector(v, vfw); }
+inline vhw float_to_half(vfw v) { return __builtin_convertvector(v, vhw); }
+#endif
 #else
 constexpr int W = 1;
 typedef double vd;
 typedef float vfh;
 typedef float vfw;
 typedef double vdw;
+typedef _Float16 vhw;
 inline void store_nt(double *p, vd v) { *p = v; }
 inline void store_nt(float *p, vfh v) { *p = v; }
+inline void store_nt(_Float16 *p, vhw v) { *p = v; }
+inline vfw half_to_float(vhw v) { return (float) v; }
+inline vhw float_to_half(vfw v) { return (_Float16) v; }
 #endif
 
 // Block B (0, 1, 2) of W nodes' (x, y, z) interleaved node by node: the velocity output with a
@@ -260,8 +299,10 @@ template <> struct Arith<float> {
   static constexpr int L = W > 1 ? 2 * W : 1;
 };
 // L lanes of the storage type
+template <class S> constexpr bool is_half = std::is_same_v<S, _Float16>;
 template <class S, class A>
-using SVec = std::conditional_t<std::is_same_v<S, double>, vd, std::conditional_t<std::is_same_v<A, double>, vfh, vfw>>;
+using SVec = std::conditional_t<std::is_same_v<S, double>, vd,
+                                std::conditional_t<is_half<S>, vhw, std::conditional_t<std::is_same_v<A, double>, vfh, vfw>>>;
 
 template <class To, class From> inline To convert(From v)
 {
@@ -285,6 +326,16 @@ template <class DV> inline void stream_doubles(double *p, const DV &v)
   std::memcpy(part, &v, sizeof v);
   for (int h = 0; h < n; ++h) store_nt(p + h * W, part[h]);
 }
+template <class V, class T> inline V splat(T s)
+{
+  if constexpr (W == 1)
+    return s;
+  else {
+    V v;
+    for (unsigned l = 0; l < sizeof(V) / sizeof(T); ++l) v[l] = s;
+    return v;
+  }
+}
 template <class V> inline auto lane(const V &v, int l)
 {
   if constexpr (W == 1)
@@ -295,23 +346,27 @@ template <class V> inline auto lane(const V &v, int l)
 
 // Arithmetic variables. A = double computes with the populations f themselves (FP64, and FP32
 // storage converted back to f = w + s exactly as Storage<float> does); A = float computes with
-// the deviations a = f - w_q as stored, which keeps the float's digits for the small deviations
-// of low-Mach flow. The body below is written once for both: only the density (1 + sum a) and the
-// equilibrium's constant part differ.
+// the deviations a = f - w_q as stored (FP16: unscaled, exactly), which keeps the float's digits
+// for the small deviations of low-Mach flow. The body below is written once for both: only the
+// density (1 + sum a) and the equilibrium's constant part differ.
 template <class S, class A> constexpr bool shifted_arith = std::is_same_v<A, float>;
 
 // population q of L nodes from storage, in the arithmetic variable
 template <class S, class A, int q> inline typename Arith<A>::V load_a(const S *p)
 {
   const auto v = vload<SVec<S, A>>(p);
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return half_to_float(v) * (1.0f / Storage<S>::scale);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return v;
   else
     return w[q] + convert<vd>(v);
 }
 template <class S, class A> inline A scalar_a(S s, double wq)
 {
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return Storage<S>::dev(s);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return s;
   else
     return Storage<S>::to_f(s, wq);
@@ -319,14 +374,18 @@ template <class S, class A> inline A scalar_a(S s, double wq)
 // post-collision value (arithmetic variable) -> storage, rounded like Storage<S>::from_f
 template <class S, class A, int q> inline SVec<S, A> to_store(typename Arith<A>::V o)
 {
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return float_to_half(o * Storage<S>::scale);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return o;
   else
     return convert<vfh>(o - w[q]);
 }
 template <class S, class A> inline S scalar_store(A o, double wq)
 {
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return Storage<S>::from_dev(o);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return o;
   else
     return Storage<S>::from_f(o, wq);
@@ -335,7 +394,9 @@ template <class S, class A> inline S scalar_store(A o, double wq)
 template <class S, class A, int q> inline typename Arith<A>::DV stored_f(SVec<S, A> v)
 {
   using DV = typename Arith<A>::DV;
-  if constexpr (Storage<S>::shifted)
+  if constexpr (is_half<S>)
+    return w[q] + convert<DV>(half_to_float(v)) * (1.0 / Storage<S>::scale);
+  else if constexpr (Storage<S>::shifted)
     return w[q] + convert<DV>(v);
   else
     return v;
@@ -428,7 +489,12 @@ template <int q, class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool TAI
   if constexpr (TAIL) {
     first = end = scalar_store<S, A>(lane(o, 0), w[q]);
     d[ro.i] = first;
-    if constexpr (VOUT) sv = SVec<S, A>{} + first;
+    if constexpr (VOUT) {
+      if constexpr (is_half<S>)
+        sv = splat<SVec<S, A>>(first);    // (_Float16 vector arithmetic is emulated lane by lane)
+      else
+        sv = SVec<S, A>{} + first;
+    }
   } else {
     sv = to_store<S, A, q>(o);
     if constexpr (NT)
@@ -808,6 +874,7 @@ StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
   switch (prec_) {
     case Precision::FP32: return sweep_precision<float, double>(fc, vo);
     case Precision::FP32X: return sweep_precision<float, float>(fc, vo);
+    case Precision::FP16: return sweep_precision<_Float16, float>(fc, vo);
     default: return sweep_precision<double, double>(fc, vo);
   }
 }
@@ -863,9 +930,9 @@ void copy_face(S *const *arr, const int lo[3], const int hi[3], std::size_t sy, 
         S *row = p + (std::ptrdiff_t) j * (std::ptrdiff_t) sy + (std::ptrdiff_t) k * (std::ptrdiff_t) sz;
         for (int i = lo[0]; i < hi[0]; ++i, m += 5) {
           if constexpr (PACK)
-            buf[m] = (double) row[i];
+            buf[m] = as_stored(row[i]);
           else
-            row[i] = (S) buf[m];
+            row[i] = from_stored<S>(buf[m]);
         }
       }
   }
@@ -881,15 +948,12 @@ template <bool PACK> void Lattice::face_copy(int dim, int layer, int sign, const
   const Crossing cr = crossing(dim, sign);
   const std::size_t origin = idx(0, 0, 0);
   double *buf = PACK ? out : const_cast<double *>(in);
-  if (prec_ == Precision::FP64) {
-    double *arr[5];
-    for (int a = 0; a < 5; ++a) arr[a] = fs<double>(cr.q[a]);
+  with_storage([&](auto t) {
+    using S = decltype(t);
+    S *arr[5];
+    for (int a = 0; a < 5; ++a) arr[a] = fs<S>(cr.q[a]);
     copy_face<PACK>(arr, lo, hi, sy_, sz_, origin, buf);
-  } else {
-    float *arr[5];
-    for (int a = 0; a < 5; ++a) arr[a] = fs<float>(cr.q[a]);
-    copy_face<PACK>(arr, lo, hi, sy_, sz_, origin, buf);
-  }
+  });
 }
 
 void Lattice::pack_face(int dim, int side, double *buf) const

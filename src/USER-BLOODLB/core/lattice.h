@@ -3,9 +3,10 @@
 // The stored state is the post-collision population set f*(t). One time step is a fused
 // pull-stream-and-collide sweep over the interior (halo -> interior read, interior write to a
 // second buffer, swap), so each node reads 19 and writes 19 values once: 304 bytes per update in
-// FP64, 152 in FP32. FP32 stores f - w_q (the deviation from the rest weights), which keeps the
-// float's digits for the small deviations of low-Mach flow; its arithmetic is double (FP32) or
-// float on those deviations (FP32X: twice the lanes per vector).
+// FP64, 152 in FP32, 76 in FP16. FP32 stores f - w_q (the deviation from the rest weights), which
+// keeps the float's digits for the small deviations of low-Mach flow; its arithmetic is double
+// (FP32) or float on those deviations (FP32X: twice the lanes per vector). FP16 stores the same
+// deviation, scaled by 2^15, as IEEE binary16, with FP32X's float arithmetic.
 // Halos are filled by the caller between steps (MPI neighbours, periodic self-copies or
 // Lees-Edwards images): this class knows nothing of MPI or LAMMPS.
 #pragma once
@@ -46,9 +47,13 @@ using AlignedVector = std::vector<double, AlignedAllocator<double>>;
 
 // How the populations are stored and computed with. FP64 stores f itself (the reference); FP32
 // stores f - w_q as a float and computes in double from f = w_q + s; FP32X stores the same and
-// computes the collision in float on the deviations f - w_q.
-enum class Precision { FP64 = 0, FP32 = 1, FP32X = 2 };
-inline std::size_t bytes_per_value(Precision p) { return p == Precision::FP64 ? 8 : 4; }
+// computes the collision in float on the deviations f - w_q; FP16 stores 2^15 (f - w_q) as a
+// binary16 and computes as FP32X.
+enum class Precision { FP64 = 0, FP32 = 1, FP32X = 2, FP16 = 3 };
+inline std::size_t bytes_per_value(Precision p)
+{
+  return p == Precision::FP64 ? 8 : p == Precision::FP16 ? 2 : 4;
+}
 
 // Stored value <-> population, the one conversion every reader and writer of populations uses.
 // float(f - w) rounds once; back, w + double(s) is what the sweep computes with.
@@ -61,6 +66,19 @@ template <> struct Storage<float> {
   static constexpr bool shifted = true;
   static double to_f(float s, double w) { return w + (double) s; }
   static float from_f(double f, double w) { return (float) (f - w); }
+};
+// binary16 holds 2^15 (f - w): the scale puts deviations from 2e-9 to 2 in the normal range
+// (unscaled, the normals start at 6e-5 and the deviations of a flow at lattice velocity 1e-3
+// would be subnormal, with a fixed spacing of 6e-8). Rounded through float, as the float
+// arithmetic of the sweep rounds its results (a scaling by 2^15 is exact).
+template <> struct Storage<_Float16> {
+  static constexpr bool shifted = true;
+  static constexpr float scale = 32768.0f;
+  static double to_f(_Float16 s, double w) { return w + (double) s * (1.0 / scale); }
+  static _Float16 from_f(double f, double w) { return (_Float16) (float) ((f - w) * scale); }
+  // the deviation f - w in float and back: what the sweep computes with
+  static float dev(_Float16 s) { return (float) s * (1.0f / scale); }
+  static _Float16 from_dev(float a) { return (_Float16) (a * scale); }
 };
 
 // A per-node force density held only where there is any (forces spread by coupled particles
@@ -162,8 +180,8 @@ class Lattice {
   double population(int q, std::size_t id) const;
   void set_population(int q, std::size_t id, double v);
   void set_halo_population(int q, std::size_t id, double v);
-  // The stored value itself as a double (f, or f - w_q in FP32), exact both ways: for restart
-  // files and halo messages, which must give back the same bits.
+  // The stored value itself as a double (f, f - w_q in FP32, 2^15 (f - w_q) in FP16), exact both
+  // ways: for restart files and halo messages, which must give back the same bits.
   double stored(int q, std::size_t id) const;
   void set_stored(int q, std::size_t id, double v);
 
@@ -220,6 +238,8 @@ class Lattice {
   // pack (PACK) or unpack the crossing populations of sign `sign` of layer `layer` along dim
   template <bool PACK> void face_copy(int dim, int layer, int sign, const double *in, double *out) const;
   template <class S> S *fs(int q) const { return reinterpret_cast<S *>(f_.get()) + q * stride_; }
+  // fn(S{}) with the storage type S of this lattice's precision
+  template <class Fn> decltype(auto) with_storage(Fn &&fn) const;
   // S: storage type, A: arithmetic type
   template <class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool PHASE>
   StepStats sweep(const Forcing &forcing, const VelocityOut *vout);
