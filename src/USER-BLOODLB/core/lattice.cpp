@@ -121,7 +121,7 @@ template <class S> inline S from_stored(double v)
 template <class S> inline double as_stored(S s)
 {
   if constexpr (std::is_same_v<S, _Float16>)
-    return (double) (float) s;
+    return (double) Storage<S>::widen(s);
   else
     return (double) s;
 }
@@ -511,7 +511,7 @@ template <int q, class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool TAI
       if (ro.xwrap)
         d[ro.nx] = first;
       else if (ro.cap_lo)
-        ro.cap_lo[crossing_pos(-1, q)] = first;
+        ro.cap_lo[crossing_pos(-1, q)] = as_stored(first);
     }
   }
   if constexpr (EDGE && c[q][0] == 1) {
@@ -519,7 +519,7 @@ template <int q, class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool TAI
       if (ro.xwrap)
         d[-1] = end;
       else if (ro.cap_hi)
-        ro.cap_hi[crossing_pos(1, q)] = end;
+        ro.cap_hi[crossing_pos(1, q)] = as_stored(end);
     }
   }
   if constexpr (VOUT) {

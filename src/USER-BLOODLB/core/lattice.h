@@ -16,9 +16,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <memory>
 #include <vector>
+#if defined(__F16C__)
+#include <immintrin.h>
+#endif
 
 namespace bloodlb {
 
@@ -74,10 +78,21 @@ template <> struct Storage<float> {
 template <> struct Storage<_Float16> {
   static constexpr bool shifted = true;
   static constexpr float scale = 32768.0f;
-  static double to_f(_Float16 s, double w) { return w + (double) s * (1.0 / scale); }
+  // exact; GCC 12 turns (double) (float) s into a library call, the F16C instruction is inline
+  static float widen(_Float16 s)
+  {
+#if defined(__F16C__)
+    unsigned short b;
+    std::memcpy(&b, &s, sizeof b);
+    return _cvtsh_ss(b);
+#else
+    return (float) s;
+#endif
+  }
+  static double to_f(_Float16 s, double w) { return w + (double) widen(s) * (1.0 / scale); }
   static _Float16 from_f(double f, double w) { return (_Float16) (float) ((f - w) * scale); }
   // the deviation f - w in float and back: what the sweep computes with
-  static float dev(_Float16 s) { return (float) s * (1.0f / scale); }
+  static float dev(_Float16 s) { return widen(s) * (1.0f / scale); }
   static _Float16 from_dev(float a) { return (_Float16) (a * scale); }
 };
 
