@@ -37,6 +37,27 @@ void fill_periodic(Lattice &L)
 {
   for (int d : {1, 0, 2}) L.periodic_self(d);
 }
+
+// Through a lattice: stored values are exact both ways (restart files, halo messages), and a
+// stored value is the deviation f - w times the storage's scale.
+void stored_round_trip(Precision p, unsigned seed, double scale)
+{
+  Lattice L(5, 4, 3, p), M(5, 4, 3, p);
+  randomise(L, seed);
+  for (int q = 0; q < Q; ++q)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 5; ++i) M.set_stored(q, M.idx(i, j, k), L.stored(q, L.idx(i, j, k)));
+  for (int q = 0; q < Q; ++q)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 5; ++i) {
+          const std::size_t id = L.idx(i, j, k);
+          EXPECT_EQ(M.stored(q, id), L.stored(q, id));
+          EXPECT_EQ(M.population(q, id), L.population(q, id));
+          EXPECT_EQ(L.population(q, id), w[q] + L.stored(q, id) / scale);
+        }
+}
 }    // namespace
 
 TEST(Precision, BytesPerUpdate)
@@ -73,23 +94,7 @@ TEST(Precision, HalfStorageConversion)
       EXPECT_EQ((double) H::dev(H::from_dev(a)) + w[q], H::to_f(H::from_dev(a), w[q]));
     }
   }
-  // through a lattice: stored values are exact both ways (restart files, halo messages), and a
-  // stored value is the scaled deviation
-  Lattice L(5, 4, 3, Precision::FP16), M(5, 4, 3, Precision::FP16);
-  randomise(L, 12);
-  for (int q = 0; q < Q; ++q)
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 5; ++i) M.set_stored(q, M.idx(i, j, k), L.stored(q, L.idx(i, j, k)));
-  for (int q = 0; q < Q; ++q)
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 5; ++i) {
-          const std::size_t id = L.idx(i, j, k);
-          EXPECT_EQ(M.stored(q, id), L.stored(q, id));
-          EXPECT_EQ(M.population(q, id), L.population(q, id));
-          EXPECT_EQ(L.population(q, id), w[q] + L.stored(q, id) / 32768.0);
-        }
+  stored_round_trip(Precision::FP16, 12, 32768.0);
 }
 
 TEST(Precision, StorageConversion)
@@ -111,22 +116,7 @@ TEST(Precision, StorageConversion)
       EXPECT_LE(std::fabs(back - f), bound) << "q " << q << " f - w " << dev;
     }
   }
-  // through a lattice: stored values are exact both ways (restart files, halo messages)
-  Lattice L(5, 4, 3, Precision::FP32);
-  randomise(L, 11);
-  Lattice M(5, 4, 3, Precision::FP32);
-  for (int q = 0; q < Q; ++q)
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 5; ++i) M.set_stored(q, M.idx(i, j, k), L.stored(q, L.idx(i, j, k)));
-  for (int q = 0; q < Q; ++q)
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 5; ++i) {
-          const std::size_t id = L.idx(i, j, k);
-          EXPECT_EQ(M.population(q, id), L.population(q, id));
-          EXPECT_EQ(L.population(q, id), w[q] + L.stored(q, id));
-        }
+  stored_round_trip(Precision::FP32, 11, 1.0);
 }
 
 namespace {
