@@ -39,7 +39,7 @@ Lattice::Lattice(int nx, int ny, int nz, Precision precision) : n_{nx, ny, nz}, 
 {
   if (nx < 1 || ny < 1 || nz < 1) throw std::invalid_argument("lattice block needs >= 1 node per direction");
   // rows padded so every interior row starts on a 64-byte line (x halo at xpad_ - 1): 8 values
-  // in FP64, 16 in the float storages (one 64-byte vector store per line)
+  // in FP64, 16 in the float storages (one 64-byte vector store per line), 32 in FP16
   xpad_ = (int) (64 / bytes_per_value(prec_));
   const std::size_t line = (std::size_t) xpad_;
   sy_ = (((std::size_t) nx + line + 1 + line - 1) / line) * line;
@@ -82,18 +82,23 @@ double *Lattice::f64(int q) const
   return fs<double>(q);
 }
 
+template <class Fn> decltype(auto) Lattice::with_storage(Fn &&fn) const
+{
+  switch (prec_) {
+    case Precision::FP64: return fn(double{});
+    case Precision::FP16: return fn(_Float16{});
+    default: return fn(float{});
+  }
+}
+
 double Lattice::population(int q, std::size_t id) const
 {
-  if (prec_ != Precision::FP64) return Storage<float>::to_f(fs<float>(q)[id], w[q]);
-  return fs<double>(q)[id];
+  return with_storage([&](auto t) { return Storage<decltype(t)>::to_f(fs<decltype(t)>(q)[id], w[q]); });
 }
 
 void Lattice::set_halo_population(int q, std::size_t id, double v)
 {
-  if (prec_ != Precision::FP64)
-    fs<float>(q)[id] = Storage<float>::from_f(v, w[q]);
-  else
-    fs<double>(q)[id] = v;
+  with_storage([&](auto t) { fs<decltype(t)>(q)[id] = Storage<decltype(t)>::from_f(v, w[q]); });
 }
 
 void Lattice::set_population(int q, std::size_t id, double v)
@@ -103,9 +108,28 @@ void Lattice::set_population(int q, std::size_t id, double v)
   set_halo_population(q, id, v);
 }
 
+namespace {
+// a double holding a stored value -> that value; via float for binary16 (exact for a value that
+// came from one, and one hardware conversion each instead of a library call)
+template <class S> inline S from_stored(double v)
+{
+  if constexpr (std::is_same_v<S, _Float16>)
+    return (S) (float) v;
+  else
+    return (S) v;
+}
+template <class S> inline double as_stored(S s)
+{
+  if constexpr (std::is_same_v<S, _Float16>)
+    return (double) Storage<S>::widen(s);
+  else
+    return (double) s;
+}
+}    // namespace
+
 double Lattice::stored(int q, std::size_t id) const
 {
-  return prec_ != Precision::FP64 ? (double) fs<float>(q)[id] : fs<double>(q)[id];
+  return with_storage([&](auto t) { return as_stored(fs<decltype(t)>(q)[id]); });
 }
 
 void Lattice::set_stored(int q, std::size_t id, double v)
@@ -117,10 +141,7 @@ void Lattice::set_stored(int q, std::size_t id, double v)
 
 void Lattice::set_halo_stored(int q, std::size_t id, double v)
 {
-  if (prec_ != Precision::FP64)
-    fs<float>(q)[id] = (float) v;
-  else
-    fs<double>(q)[id] = v;
+  with_storage([&](auto t) { fs<decltype(t)>(q)[id] = from_stored<decltype(t)>(v); });
 }
 
 void Lattice::moments(std::size_t id, double &rho, double j[3]) const
@@ -201,26 +222,44 @@ typedef double vd __attribute__((vector_size(64)));
 typedef float vfh __attribute__((vector_size(32)));
 typedef float vfw __attribute__((vector_size(64)));
 typedef double vdw __attribute__((vector_size(128)));
+typedef _Float16 vhw __attribute__((vector_size(32)));
 inline void store_nt(double *p, vd v) { _mm512_stream_pd(p, (__m512d) v); }
 inline void store_nt(float *p, vfh v) { _mm256_stream_ps(p, (__m256) v); }
 inline void store_nt(float *p, vfw v) { _mm512_stream_ps(p, (__m512) v); }
+inline void store_nt(_Float16 *p, vhw v) { _mm256_stream_si256(reinterpret_cast<__m256i *>(p), (__m256i) v); }
+// GCC 12 converts _Float16 vectors lane by lane: the AVX-512F instructions do all 16 at once
+inline vfw half_to_float(vhw v) { return (vfw) _mm512_cvtph_ps((__m256i) v); }
+inline vhw float_to_half(vfw v) { return (vhw) _mm512_cvtps_ph((__m512) v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
 #elif defined(__AVX__)
 constexpr int W = 4;
 typedef double vd __attribute__((vector_size(32)));
 typedef float vfh __attribute__((vector_size(16)));
 typedef float vfw __attribute__((vector_size(32)));
 typedef double vdw __attribute__((vector_size(64)));
+typedef _Float16 vhw __attribute__((vector_size(16)));
 inline void store_nt(double *p, vd v) { _mm256_stream_pd(p, (__m256d) v); }
 inline void store_nt(float *p, vfh v) { _mm_stream_ps(p, (__m128) v); }
 inline void store_nt(float *p, vfw v) { _mm256_stream_ps(p, (__m256) v); }
+inline void store_nt(_Float16 *p, vhw v) { _mm_stream_si128(reinterpret_cast<__m128i *>(p), (__m128i) v); }
+#if defined(__F16C__)
+inline vfw half_to_float(vhw v) { return (vfw) _mm256_cvtph_ps((__m128i) v); }
+inline vhw float_to_half(vfw v) { return (vhw) _mm256_cvtps_ph((__m256) v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
+#else
+inline vfw half_to_float(vhw v) { return __builtin_convertvector(v, vfw); }
+inline vhw float_to_half(vfw v) { return __builtin_convertvector(v, vhw); }
+#endif
 #else
 constexpr int W = 1;
 typedef double vd;
 typedef float vfh;
 typedef float vfw;
 typedef double vdw;
+typedef _Float16 vhw;
 inline void store_nt(double *p, vd v) { *p = v; }
 inline void store_nt(float *p, vfh v) { *p = v; }
+inline void store_nt(_Float16 *p, vhw v) { *p = v; }
+inline vfw half_to_float(vhw v) { return (float) v; }
+inline vhw float_to_half(vfw v) { return (_Float16) v; }
 #endif
 
 // Block B (0, 1, 2) of W nodes' (x, y, z) interleaved node by node: the velocity output with a
@@ -260,8 +299,10 @@ template <> struct Arith<float> {
   static constexpr int L = W > 1 ? 2 * W : 1;
 };
 // L lanes of the storage type
+template <class S> constexpr bool is_half = std::is_same_v<S, _Float16>;
 template <class S, class A>
-using SVec = std::conditional_t<std::is_same_v<S, double>, vd, std::conditional_t<std::is_same_v<A, double>, vfh, vfw>>;
+using SVec = std::conditional_t<std::is_same_v<S, double>, vd,
+                                std::conditional_t<is_half<S>, vhw, std::conditional_t<std::is_same_v<A, double>, vfh, vfw>>>;
 
 template <class To, class From> inline To convert(From v)
 {
@@ -285,6 +326,16 @@ template <class DV> inline void stream_doubles(double *p, const DV &v)
   std::memcpy(part, &v, sizeof v);
   for (int h = 0; h < n; ++h) store_nt(p + h * W, part[h]);
 }
+template <class V, class T> inline V splat(T s)
+{
+  if constexpr (W == 1)
+    return s;
+  else {
+    V v;
+    for (unsigned l = 0; l < sizeof(V) / sizeof(T); ++l) v[l] = s;
+    return v;
+  }
+}
 template <class V> inline auto lane(const V &v, int l)
 {
   if constexpr (W == 1)
@@ -295,23 +346,27 @@ template <class V> inline auto lane(const V &v, int l)
 
 // Arithmetic variables. A = double computes with the populations f themselves (FP64, and FP32
 // storage converted back to f = w + s exactly as Storage<float> does); A = float computes with
-// the deviations a = f - w_q as stored, which keeps the float's digits for the small deviations
-// of low-Mach flow. The body below is written once for both: only the density (1 + sum a) and the
-// equilibrium's constant part differ.
+// the deviations a = f - w_q as stored (FP16: unscaled, exactly), which keeps the float's digits
+// for the small deviations of low-Mach flow. The body below is written once for both: only the
+// density (1 + sum a) and the equilibrium's constant part differ.
 template <class S, class A> constexpr bool shifted_arith = std::is_same_v<A, float>;
 
 // population q of L nodes from storage, in the arithmetic variable
 template <class S, class A, int q> inline typename Arith<A>::V load_a(const S *p)
 {
   const auto v = vload<SVec<S, A>>(p);
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return half_to_float(v) * (1.0f / Storage<S>::scale);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return v;
   else
     return w[q] + convert<vd>(v);
 }
 template <class S, class A> inline A scalar_a(S s, double wq)
 {
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return Storage<S>::dev(s);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return s;
   else
     return Storage<S>::to_f(s, wq);
@@ -319,14 +374,18 @@ template <class S, class A> inline A scalar_a(S s, double wq)
 // post-collision value (arithmetic variable) -> storage, rounded like Storage<S>::from_f
 template <class S, class A, int q> inline SVec<S, A> to_store(typename Arith<A>::V o)
 {
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return float_to_half(o * Storage<S>::scale);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return o;
   else
     return convert<vfh>(o - w[q]);
 }
 template <class S, class A> inline S scalar_store(A o, double wq)
 {
-  if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
+  if constexpr (is_half<S>)
+    return Storage<S>::from_dev(o);
+  else if constexpr (std::is_same_v<S, double> || shifted_arith<S, A>)
     return o;
   else
     return Storage<S>::from_f(o, wq);
@@ -335,7 +394,9 @@ template <class S, class A> inline S scalar_store(A o, double wq)
 template <class S, class A, int q> inline typename Arith<A>::DV stored_f(SVec<S, A> v)
 {
   using DV = typename Arith<A>::DV;
-  if constexpr (Storage<S>::shifted)
+  if constexpr (is_half<S>)
+    return w[q] + convert<DV>(half_to_float(v)) * (1.0 / Storage<S>::scale);
+  else if constexpr (Storage<S>::shifted)
     return w[q] + convert<DV>(v);
   else
     return v;
@@ -358,7 +419,7 @@ template <class A> inline typename Arith<A>::V phase_omega(const unsigned char *
 template <class V> struct Macro {
   V rho, ux, uy, uz, u2, base, uF;
 };
-template <class A, bool SHIFT, int FMODE, class V, std::size_t... QS>
+template <class A, bool SHIFT, ForceMode FMODE, class V, std::size_t... QS>
 [[gnu::always_inline]] inline Macro<V> macro(const V (&a)[Q], V gx, V gy, V gz, std::index_sequence<QS...>)
 {
   Macro<V> m;
@@ -370,7 +431,7 @@ template <class A, bool SHIFT, int FMODE, class V, std::size_t... QS>
   else
     m.rho = sum;
   const V inv = A(1) / m.rho;
-  if constexpr (FMODE == 0) {
+  if constexpr (FMODE == ForceMode::none) {
     m.ux = jx * inv;
     m.uy = jy * inv;
     m.uz = jz * inv;
@@ -386,7 +447,7 @@ template <class A, bool SHIFT, int FMODE, class V, std::size_t... QS>
     m.base = sum - A(1.5) * m.rho * m.u2;
   else
     m.base = m.rho * (A(1) - A(1.5) * m.u2);
-  if constexpr (FMODE != 0)
+  if constexpr (FMODE != ForceMode::none)
     m.uF = m.ux * gx + m.uy * gy + m.uz * gz;
   else
     m.uF = V{};
@@ -409,13 +470,13 @@ template <class S, class A> struct RowOut {
 // Population q of the node(s): relax (BGK, Guo forcing), store, and feed the x halo and the
 // velocity output. f + omega (feq - f), not (1-omega) f + omega feq: the latter's mass is off by
 // (1-omega) + omega - 1, a systematic rounding whenever that is not exactly 0.
-template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O>
+template <int q, class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O>
 [[gnu::always_inline]] inline void relax_one(V aq, const Macro<V> &m, O omega, O pref, V gx, V gy, V gz,
                                              RowOut<S, A> &ro)
 {
   const V cu = cdot<q>(m.ux, m.uy, m.uz);
   V o;
-  if constexpr (FMODE == 0) {
+  if constexpr (FMODE == ForceMode::none) {
     o = aq + omega * (A(w[q]) * (m.base + m.rho * cu * (A(3) + A(4.5) * cu)) - aq);
   } else {
     const V cg = cdot<q>(gx, gy, gz);
@@ -428,7 +489,12 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, boo
   if constexpr (TAIL) {
     first = end = scalar_store<S, A>(lane(o, 0), w[q]);
     d[ro.i] = first;
-    if constexpr (VOUT) sv = SVec<S, A>{} + first;
+    if constexpr (VOUT) {
+      if constexpr (is_half<S>)
+        sv = splat<SVec<S, A>>(first);    // (_Float16 vector arithmetic is emulated lane by lane)
+      else
+        sv = SVec<S, A>{} + first;
+    }
   } else {
     sv = to_store<S, A, q>(o);
     if constexpr (NT)
@@ -445,7 +511,7 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, boo
       if (ro.xwrap)
         d[ro.nx] = first;
       else if (ro.cap_lo)
-        ro.cap_lo[crossing_pos(-1, q)] = first;
+        ro.cap_lo[crossing_pos(-1, q)] = as_stored(first);
     }
   }
   if constexpr (EDGE && c[q][0] == 1) {
@@ -453,7 +519,7 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, boo
       if (ro.xwrap)
         d[-1] = end;
       else if (ro.cap_hi)
-        ro.cap_hi[crossing_pos(1, q)] = end;
+        ro.cap_hi[crossing_pos(1, q)] = as_stored(end);
     }
   }
   if constexpr (VOUT) {
@@ -471,39 +537,38 @@ template <int q, class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, boo
 
 // EDGE: the node(s) may hold the row's first or last node (ro.lo, ro.hi); the vectors inside a
 // row go through a copy of the body without those branches
-template <class S, class A, int FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O, std::size_t... QS>
+template <class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool TAIL, bool EDGE, class V, class O, std::size_t... QS>
 [[gnu::always_inline]] inline void relax_all(const V (&a)[Q], const Macro<V> &m, O omega, O pref, V gx, V gy,
                                              V gz, RowOut<S, A> &ro, std::index_sequence<QS...>)
 {
   (relax_one<QS, S, A, FMODE, NT, VOUT, TAIL, EDGE>(a[QS], m, omega, pref, gx, gy, gz, ro), ...);
 }
 
-// Force mode FMODE: 0 none, 1 uniform, 2 per-node field; 3 chunks: the Guo body (FM 1) where
-// guo(i) (a chunk of these nodes holds force, or a uniform force is on), the force-free one (FM 0)
-// elsewhere. Where the force is zero both give the same bits (every Guo term is a product with a
+// ForceMode::chunks: the Guo body (ForceMode::uniform) where guo(i) (a chunk of these nodes holds
+// force, or a uniform force is on), the force-free one (ForceMode::none) elsewhere. Where the force is zero both give the same bits (every Guo term is a product with a
 // zero component), so the chunks change the cost, not the result. The bodies run in runs of
 // steps, each a loop of its own like the other modes' one loop: with a branch per step in one
 // loop, the Guo body's bits differed from the dense field's under a per-node rate (the compiler
 // contracted into FMAs differently; ForceChunks.SweepEqualsDenseFieldBitwise).
-template <int FMODE, class Guo, class Body>
+template <ForceMode FMODE, class Guo, class Body>
 [[gnu::always_inline]] inline void runs(int &i, int end, int step, Guo guo, Body body)
 {
-  if constexpr (FMODE == 3) {
+  if constexpr (FMODE == ForceMode::chunks) {
     while (i + step <= end) {
       if (guo(i)) {
         do {
-          body(std::integral_constant<int, 1>{});
+          body(std::integral_constant<ForceMode, ForceMode::uniform>{});
           i += step;
         } while (i + step <= end && guo(i));
       } else {
         do {
-          body(std::integral_constant<int, 0>{});
+          body(std::integral_constant<ForceMode, ForceMode::none>{});
           i += step;
         } while (i + step <= end && !guo(i));
       }
     }
   } else {
-    for (; i + step <= end; i += step) body(std::integral_constant<int, FMODE>{});
+    for (; i + step <= end; i += step) body(std::integral_constant<ForceMode, FMODE>{});
   }
 }
 
@@ -516,7 +581,7 @@ template <class S, class A, std::size_t... QS>
 
 }    // namespace
 
-template <class S, class A, int FMODE, bool NT, bool VOUT, bool PHASE>
+template <class S, class A, ForceMode FMODE, bool NT, bool VOUT, bool PHASE>
 StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
 {
   static_assert(std::is_same_v<A, double> || Storage<S>::shifted, "float arithmetic needs shifted storage");
@@ -529,7 +594,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   const A omega = (A) fc.omega;
   const A pref = A(1) - A(0.5) * omega;
   const A omega_in = (A) fc.omega_in;
-  const bool uniform = fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0;    // (FMODE 3)
+  const bool uniform = fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0;    // (chunks)
   const int nx = n_[0], ny = n_[1], nz = n_[2];
   double rmin = 1e300, u2max = 0.0;
   long nbad = 0;
@@ -558,12 +623,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
                  pull_offset(q, (std::ptrdiff_t) sy_, (std::ptrdiff_t) sz_);
         dst[q] = reinterpret_cast<S *>(fnew_.get()) + q * stride_ + base;
       }
-      const double *fx = FMODE == 2 ? fc.field[0] + base : nullptr;
-      const double *fy = FMODE == 2 ? fc.field[1] + base : nullptr;
-      const double *fz = FMODE == 2 ? fc.field[2] + base : nullptr;
+      const double *fx = FMODE == ForceMode::field ? fc.field[0] + base : nullptr;
+      const double *fy = FMODE == ForceMode::field ? fc.field[1] + base : nullptr;
+      const double *fz = FMODE == ForceMode::field ? fc.field[2] + base : nullptr;
       const std::size_t row = (std::size_t) k * ny + j;
-      const std::uint64_t *cmask = FMODE == 3 ? fc.chunks.mask + row * fc.chunks.words : nullptr;
-      const double *cval = FMODE == 3 ? fc.chunks.value + 3 * W * fc.chunks.start[row] : nullptr;
+      const std::uint64_t *cmask = FMODE == ForceMode::chunks ? fc.chunks.mask + row * fc.chunks.words : nullptr;
+      const double *cval = FMODE == ForceMode::chunks ? fc.chunks.value + 3 * W * fc.chunks.start[row] : nullptr;
       const unsigned char *ph = PHASE ? fc.phase + base : nullptr;
       // the prefetch runs on into the next row (the next y, or the next plane's first row) rather
       // than into this row's padding and halo: on short rows (x split over ranks) the latter
@@ -596,7 +661,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         V vmin = V{} + big, vmax = V{}, vbad = V{};
         ro.last = L - 1;
         auto vector_at = [&](auto fm) __attribute__((always_inline)) {
-          constexpr int FM = decltype(fm)::value;
+          constexpr ForceMode FM = decltype(fm)::value;
           (void) fm;
           V a[Q];
           // 19 read streams are more than the hardware prefetchers follow at once: ask for each
@@ -606,12 +671,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
           load_all<S, A>(src, (std::size_t) i, a, seq);
           // the force of these nodes, in double (the velocity output's) and in A
           DV gxd = DV{} + fc.g[0], gyd = DV{} + fc.g[1], gzd = DV{} + fc.g[2];
-          if constexpr (FMODE == 2) {
+          if constexpr (FMODE == ForceMode::field) {
             gxd += vload<DV>(fx + i);
             gyd += vload<DV>(fy + i);
             gzd += vload<DV>(fz + i);
           }
-          if constexpr (FMODE == 3) {
+          if constexpr (FMODE == ForceMode::chunks) {
             for (int h = 0; h < L / W; ++h)
               if (chunk_set(cmask, i / W + h)) {
                 DV cx{}, cy{}, cz{};    // zero in the lanes of the other chunk
@@ -695,7 +760,7 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         }
       }
       auto tail_at = [&](auto fm) __attribute__((always_inline)) {
-        constexpr int FM = decltype(fm)::value;
+        constexpr ForceMode FM = decltype(fm)::value;
           (void) fm;
         // the row's last nx % L nodes go through the same body on broadcast lanes: the
         // compiler contracts a*b+c into FMAs differently in a scalar copy of the body, and a
@@ -704,12 +769,12 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
         V a[Q];
         for (int q = 0; q < Q; ++q) a[q] = V{} + scalar_a<S, A>(src[q][i], w[q]);
         double sgx = fc.g[0], sgy = fc.g[1], sgz = fc.g[2];
-        if constexpr (FMODE == 2) {
+        if constexpr (FMODE == ForceMode::field) {
           sgx += fx[i];
           sgy += fy[i];
           sgz += fz[i];
         }
-        if constexpr (FMODE == 3) {
+        if constexpr (FMODE == ForceMode::chunks) {
           const int lane = i % W;
           if (chunk_set(cmask, i / W)) {
             sgx += cval[lane];
@@ -754,14 +819,14 @@ StepStats Lattice::sweep(const Forcing &fc, const VelocityOut *vo)
   return st;
 }
 
-template <class S, class A, int FMODE, bool NT, bool PHASE>
+template <class S, class A, ForceMode FMODE, bool NT, bool PHASE>
 StepStats Lattice::sweep_with(const Forcing &fc, const VelocityOut *vo)
 {
   return vo ? sweep<S, A, FMODE, NT, true, PHASE>(fc, vo) : sweep<S, A, FMODE, NT, false, PHASE>(fc, nullptr);
 }
 
 // the contrast is chosen once per sweep: without a phase field the kernel is the one-rate one
-template <class S, class A, int FMODE, bool NT>
+template <class S, class A, ForceMode FMODE, bool NT>
 StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
 {
   return fc.phase ? sweep_with<S, A, FMODE, NT, true>(fc, vo) : sweep_with<S, A, FMODE, NT, false>(fc, vo);
@@ -769,12 +834,12 @@ StepStats Lattice::sweep_phase(const Forcing &fc, const VelocityOut *vo)
 
 template <class S, class A> StepStats Lattice::sweep_precision(const Forcing &fc, const VelocityOut *vo)
 {
-  if (fc.chunks.mask) return nt_ ? sweep_phase<S, A, 3, true>(fc, vo) : sweep_phase<S, A, 3, false>(fc, vo);
+  if (fc.chunks.mask) return nt_ ? sweep_phase<S, A, ForceMode::chunks, true>(fc, vo) : sweep_phase<S, A, ForceMode::chunks, false>(fc, vo);
   if (fc.field[0] || fc.field[1] || fc.field[2])
-    return nt_ ? sweep_phase<S, A, 2, true>(fc, vo) : sweep_phase<S, A, 2, false>(fc, vo);
+    return nt_ ? sweep_phase<S, A, ForceMode::field, true>(fc, vo) : sweep_phase<S, A, ForceMode::field, false>(fc, vo);
   if (fc.g[0] != 0.0 || fc.g[1] != 0.0 || fc.g[2] != 0.0)
-    return nt_ ? sweep_phase<S, A, 1, true>(fc, vo) : sweep_phase<S, A, 1, false>(fc, vo);
-  return nt_ ? sweep_phase<S, A, 0, true>(fc, vo) : sweep_phase<S, A, 0, false>(fc, vo);
+    return nt_ ? sweep_phase<S, A, ForceMode::uniform, true>(fc, vo) : sweep_phase<S, A, ForceMode::uniform, false>(fc, vo);
+  return nt_ ? sweep_phase<S, A, ForceMode::none, true>(fc, vo) : sweep_phase<S, A, ForceMode::none, false>(fc, vo);
 }
 
 int Lattice::chunk_width() { return W; }
@@ -809,6 +874,7 @@ StepStats Lattice::stream_collide(const Forcing &fc, const VelocityOut *vo)
   switch (prec_) {
     case Precision::FP32: return sweep_precision<float, double>(fc, vo);
     case Precision::FP32X: return sweep_precision<float, float>(fc, vo);
+    case Precision::FP16: return sweep_precision<_Float16, float>(fc, vo);
     default: return sweep_precision<double, double>(fc, vo);
   }
 }
@@ -864,9 +930,9 @@ void copy_face(S *const *arr, const int lo[3], const int hi[3], std::size_t sy, 
         S *row = p + (std::ptrdiff_t) j * (std::ptrdiff_t) sy + (std::ptrdiff_t) k * (std::ptrdiff_t) sz;
         for (int i = lo[0]; i < hi[0]; ++i, m += 5) {
           if constexpr (PACK)
-            buf[m] = (double) row[i];
+            buf[m] = as_stored(row[i]);
           else
-            row[i] = (S) buf[m];
+            row[i] = from_stored<S>(buf[m]);
         }
       }
   }
@@ -882,15 +948,12 @@ template <bool PACK> void Lattice::face_copy(int dim, int layer, int sign, const
   const Crossing cr = crossing(dim, sign);
   const std::size_t origin = idx(0, 0, 0);
   double *buf = PACK ? out : const_cast<double *>(in);
-  if (prec_ == Precision::FP64) {
-    double *arr[5];
-    for (int a = 0; a < 5; ++a) arr[a] = fs<double>(cr.q[a]);
+  with_storage([&](auto t) {
+    using S = decltype(t);
+    S *arr[5];
+    for (int a = 0; a < 5; ++a) arr[a] = fs<S>(cr.q[a]);
     copy_face<PACK>(arr, lo, hi, sy_, sz_, origin, buf);
-  } else {
-    float *arr[5];
-    for (int a = 0; a < 5; ++a) arr[a] = fs<float>(cr.q[a]);
-    copy_face<PACK>(arr, lo, hi, sy_, sz_, origin, buf);
-  }
+  });
 }
 
 void Lattice::pack_face(int dim, int side, double *buf) const
