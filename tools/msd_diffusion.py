@@ -78,6 +78,60 @@ def tensor(X, dt_frame, skip=0, lags=None, blocks=8, window=(0.3, 1.0)):
                 lags=(int(lo), int(hi)), t=allags * dt_frame, C=covariance(Y, allags))
 
 
+def local_exponent(t, C):
+    """d ln C / d ln t of each column of C (lags, k) at the interior lags (centred differences
+    over the neighbouring lags); nan where C is not positive."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lc = np.log(np.where(C > 0, C, np.nan))
+    lt = np.log(np.asarray(t, float))[:, None]
+    return (lc[2:] - lc[:-2]) / (lt[2:] - lt[:-2])
+
+
+def linear_lags(X, skip=0, blocks=8, tol=0.2, hi_frac=0.25, per_decade=10):
+    """The lag window of each component where the MSD is linear in the lag (the long-time,
+    diffusive regime), chosen from the data: hi = hi_frac of a block (frames), and for the
+    diagonal components lo = the smallest lag from which the local exponent d ln C / d ln L of
+    the multi-origin covariance over frames [skip:] stays within 1 +- tol up to hi; an
+    off-diagonal component C_ij needs both C_ii and C_jj linear (lo the larger of theirs). A
+    component without such a regime up to hi (still ballistic or super-diffusive) gets
+    linear False and lo = hi / 2. Returns dict(lo (6,), hi, linear (6,), t_lags, alpha (lags, 3))
+    in PAIRS order and frames."""
+    Y = X[skip:]
+    size = (len(Y) - 1) // blocks
+    hi = max(4, int(hi_frac * size))
+    if size < 4 or hi > size:
+        raise ValueError(f"need at least 2 blocks of 4 frames after the transient (frames {len(Y)}, blocks {blocks})")
+    grid = np.unique(np.geomspace(1, hi, max(4, int(per_decade * np.log10(hi)) + 1)).astype(int))
+    C = covariance(Y, grid)[:, :3]
+    alpha = local_exponent(grid, C)                 # at grid[1:-1]
+    lo3, lin3 = np.zeros(3, int), np.zeros(3, bool)
+    for p in range(3):
+        bad = ~(np.abs(alpha[:, p] - 1.0) <= tol)    # (nan counts as bad)
+        if len(bad) == 0 or bad[-1]:
+            lo3[p] = hi // 2
+            continue
+        k = (np.nonzero(bad)[0].max() + 1) if bad.any() else 0
+        lo3[p] = grid[1 + k]
+        lin3[p] = lo3[p] <= hi // 2
+        lo3[p] = min(lo3[p], hi // 2)
+    lo = np.array([max(lo3[a], lo3[b]) for _, a, b in PAIRS])
+    lin = np.array([lin3[a] and lin3[b] for _, a, b in PAIRS])
+    return dict(lo=lo, hi=hi, linear=lin, t_lags=grid[1:-1], alpha=alpha)
+
+
+def tensor_linear(X, dt_frame, skip=0, blocks=8, tol=0.2, hi_frac=0.25):
+    """tensor() with each component fitted over its own linear lag window (linear_lags()):
+    D, err (6,), the blocks' D (blocks, 6), the windows lo (6,), hi and linear (6,) in frames."""
+    w = linear_lags(X, skip=skip, blocks=blocks, tol=tol, hi_frac=hi_frac)
+    D, err, Db = np.zeros(6), np.zeros(6), np.zeros((blocks, 6))
+    for lo in np.unique(w["lo"]):
+        r = tensor(X, dt_frame, skip=skip, lags=(int(lo), w["hi"]), blocks=blocks)
+        sel = w["lo"] == lo
+        D[sel], err[sel], Db[:, sel] = r["D"][sel], r["err"][sel], r["blocks"][:, sel]
+    return dict(D=D, err=err, blocks=Db, lo=w["lo"], hi=w["hi"], linear=w["linear"], alpha=w["alpha"],
+                t_lags=w["t_lags"])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dump")

@@ -68,4 +68,46 @@ c.check(out.returncode == 0 and len(vals) == 6 and np.allclose(vals, r["D"], rto
 bad = subprocess.run([sys.executable, os.path.join(bloodlb.TOOLS, "msd_diffusion.py"), dump, "--dt", str(DT / every),
                       "--lags", "0", "1e9"], capture_output=True, text=True)
 c.check(bad.returncode != 0 and "lags must satisfy" in bad.stderr, f"bad lags: {bad.stderr.strip()}")
+
+# the lag window from the data (tensor_linear): trajectories whose MSD is ballistic at short lags
+# and linear beyond a crossover tau_c, different per axis (an integrated Ornstein-Uhlenbeck
+# velocity, D_ou = s^2 tau_c, plus the white increments of D above): the window of each diagonal
+# component starts past its crossover (there |d ln MSD / d ln lag - 1| ~ tau_c / lag), the
+# fitted D is the long-time D_ou + D within its error bars, where a fixed short window is far
+# off; a crossover beyond the longest lag is reported as no linear regime.
+from msd_diffusion import linear_lags, tensor_linear  # noqa: E402
+
+
+def ou_trajectory(rng, n, frames, tau, d_ou):
+    """Cumulative displacements (frames, n, 3): per axis an OU velocity of correlation time tau
+    (frames, DT = 1) and diffusivity d_ou, plus white increments of covariance 2 D."""
+    tau, d_ou = np.asarray(tau, float), np.asarray(d_ou, float)
+    f = np.exp(-1.0 / tau)
+    sd = np.sqrt(d_ou / tau)                    # stationary velocity spread: D_ou = sd^2 tau
+    v = rng.normal(size=(n, 3)) * sd
+    inc = rng.normal(size=(frames - 1, n, 3)) @ np.linalg.cholesky(2 * D).T
+    for k in range(frames - 1):
+        inc[k] += v
+        v = f * v + np.sqrt(1 - f * f) * sd * rng.normal(size=(n, 3))
+    return np.concatenate([np.zeros((1, n, 3)), np.cumsum(inc, axis=0)])
+
+
+TAU, DOU = (8.0, 3.0, 1.0), (10.0, 2.0, 0.5)
+long_time = true + np.array([DOU[0], DOU[1], DOU[2], 0, 0, 0])
+Xo = ou_trajectory(np.random.default_rng(5), 200, 4001, TAU, DOU)
+ro = tensor_linear(Xo, 1.0, blocks=8)
+zo = (ro["D"] - long_time) / ro["err"]
+c.check(np.all(ro["linear"]), f"every component has a linear regime (windows {ro['lo']}-{ro['hi']} frames)")
+c.check(ro["lo"][0] > ro["lo"][1] > ro["lo"][2] and np.all(ro["lo"][:3] >= 1.5 * np.array(TAU)),
+        f"each diagonal window starts past its crossover, the slowest last (lo {ro['lo'][:3]}, tau_c {TAU})")
+c.check(ro["lo"][3] == max(ro["lo"][0], ro["lo"][1]) and ro["lo"][5] == max(ro["lo"][1], ro["lo"][2]),
+        f"off-diagonal windows: the later of their two axes' (lo {ro['lo']})")
+c.check(np.all(np.abs(zo) < 3), "data-chosen windows: the long-time D within 3 error bars: " +
+        ", ".join(f"{n} {d:.3f}+-{e:.3f} ({t:g})" for (n, _, _), d, e, t in zip(PAIRS, ro["D"], ro["err"], long_time)))
+rs = tensor(Xo, 1.0, lags=(1, 4), blocks=8)
+c.check(rs["D"][0] < 0.75 * long_time[0],
+        f"a fixed short window (lags 1-4) misses the long-time D_xx by more than 25%: {rs['D'][0]:.2f} ({long_time[0]:g})")
+wl = linear_lags(ou_trajectory(np.random.default_rng(6), 100, 2001, (400.0, 3.0, 1.0), (100.0, 2.0, 0.5)), blocks=8)
+c.check(list(wl["linear"]) == [False, True, True, False, False, True],
+        f"a crossover (400 frames) beyond the longest lag ({wl['hi']}): xx and its pairs have no linear regime ({wl['linear']})")
 c.finish()
