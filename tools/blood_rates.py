@@ -80,15 +80,14 @@ def main(argv=None):
     d = os.path.join(os.path.abspath(a.out), f"{bt.row_name(row)}_{a.setting}")
     scene = bt.prepare(row, s, d, a, a.seed)
     lm = scene["plan"]["lammps"]
-    var = dict(data="blood.data", dt=repr(lm["dt"]), dx=repr(lm["dx"]), visc=lm["viscosity"],
-               rho=repr(lm["density"]), erate=repr(lm["erate"]), temp=lm["temp"], a1=lm["radius"],
-               steps=a.steps, every=scene["every"], seed=4711, restart="none", resume=0, rsteps=0, g21=0,
-               **{k: scene[k] for k in ("mu0", "kd", "kc", "ka", "kv", "lmax")})
+    # the table runner's input and variables for this scene (its setting's stencil, lam,
+    # contact range, bending law and drag), without restart files or g21 dumps
+    src, var = bt.scene_input(scene, steps=a.steps, g21=0)
     cpu = {}
     for rep in range(a.repeat):
         for k, (name, _, _) in enumerate(CHAIN):
             inp = os.path.join(d, f"in.variant{k}")
-            variant_input(os.path.join(bt.EXAMPLE, "in.blood_shear"), inp, k)
+            variant_input(src, inp, k)
             log = os.path.join(d, f"log.variant{k}.{rep}")
             args = ["-in", inp, "-log", log, "-echo", "none", "-screen", "none"]
             for kv in var.items():

@@ -26,10 +26,12 @@ per row: inputs, setting, D_ij/D_B with their errors, the paper's, cost) and <ou
 (D/D_B against Pe and against phi, ours on the paper's). See doc/blood_scene.rst."""
 import argparse
 import glob
+import hashlib
 import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -171,6 +173,8 @@ def prepare(row, s, d, a, seed):
                  seed=seed, prepare_seconds=time.time() - t0, **info)
     with open(path, "w") as f:
         json.dump(scene, f, indent=1)
+    with open(os.path.join(d, "stamp.json"), "w") as f:     # (what the run is of: check_stamp)
+        json.dump(run_stamp(row, s, a, seed), f, indent=1)
     with open(path) as f:
         return json.load(f)       # (as a rerun reads it: lists for tuples)
 
@@ -236,6 +240,25 @@ def fmt_s(t):
     return f"{t:.0f} s" if t < 120 else (f"{t / 60:.1f} min" if t < 7200 else f"{t / 3600:.1f} h")
 
 
+def scene_input(scene, steps, restart="none", rsteps=0, g21=None):
+    """The LAMMPS input of a prepared row's scene and its -var values (every key of the setting
+    that the input reads): in.blood_shear with cells, in.np_plasma without. Also what
+    tools/blood_rates.py times, so that its rates are of the table's scene."""
+    lm = scene["plan"]["lammps"]
+    var = dict(data="blood.data", dt=repr(lm["dt"]), dx=repr(lm["dx"]), visc=lm["viscosity"],
+               rho=repr(lm["density"]), erate=repr(lm["erate"]), temp=lm["temp"], a1=lm["radius"],
+               steps=steps, every=scene["every"], seed=4711 + scene["seed"], restart=restart,
+               resume=int(restart != "none"), rsteps=rsteps)
+    if not scene["plan"]["n_cells"]:
+        return os.path.join(EXAMPLE, "in.np_plasma"), var
+    var.update({k: scene[k] for k in ("mu0", "kd", "kc", "ka", "kv", "lmax")})
+    var["g21"] = scene.get("g21", 0) if g21 is None else g21
+    st = scene["setting"]
+    var.update(stencil=st.get("stencil", 2), lam=st.get("lam", 5.0), lam_every=st.get("lam_every", 1),
+               crange=st.get("contact_range", 0), law=st.get("law", "tan"), drag=st.get("drag", "none"))
+    return os.path.join(EXAMPLE, "in.blood_shear"), var
+
+
 def run_segment(scene, d, a, progress, name):
     """One LAMMPS run of the row, from the newest restart file or the data file, until its last
     step; returns the wall seconds and the log path."""
@@ -249,19 +272,7 @@ def run_segment(scene, d, a, progress, name):
         start = os.path.basename(start)
     k = len(glob.glob(os.path.join(d, "log.*.lammps")))
     log = os.path.join(d, f"log.{k}.lammps")
-    var = dict(data="blood.data", dt=repr(lm["dt"]), dx=repr(lm["dx"]), visc=lm["viscosity"],
-               rho=repr(lm["density"]), erate=repr(lm["erate"]), temp=lm["temp"], a1=lm["radius"],
-               steps=steps, every=scene["every"], seed=4711 + scene["seed"], restart=start, resume=int(start != "none"),
-               rsteps=scene["rsteps"] if a.restart else 0)
-    if scene["plan"]["n_cells"]:
-        var.update({k2: scene[k2] for k2 in ("mu0", "kd", "kc", "ka", "kv", "lmax")})
-        var["g21"] = scene.get("g21", 0)
-        st = scene["setting"]
-        var.update(stencil=st.get("stencil", 2), lam=st.get("lam", 5.0), lam_every=st.get("lam_every", 1),
-                   crange=st.get("contact_range", 0), law=st.get("law", "tan"), drag=st.get("drag", "none"))
-        inp = os.path.join(EXAMPLE, "in.blood_shear")
-    else:
-        inp = os.path.join(EXAMPLE, "in.np_plasma")
+    inp, var = scene_input(scene, steps=steps, restart=start, rsteps=scene["rsteps"] if a.restart else 0)
     args = ["-in", inp, "-log", log, "-echo", "none", "-screen", "none"]
     for kv in var.items():
         args += ["-var", kv[0], str(kv[1])]
@@ -343,11 +354,58 @@ def analyse(scene, d):
                 lags=[r["lags"][0] * frame_strain, r["lags"][1] * frame_strain], frames=len(steps))
 
 
-def run_row(row, s, a, progress, seed=1, g21=0):
-    """Compute one row (or pick up its result); returns its result dict."""
+def run_stamp(row, s, a, seed):
+    """What a row's run depends on besides the runner: the row, setting and seed, a hash of the
+    LAMMPS input's text, and the size and modification time of the binaries it runs."""
+    inp = os.path.join(EXAMPLE, "in.blood_shear" if row["phi"] > 0 else "in.np_plasma")
+    with open(inp, "rb") as f:
+        text = hashlib.sha256(f.read()).hexdigest()
+    bins = {}
+    for p in (a.lmp,) + ((a.rbc_mesh,) if row["phi"] > 0 else ()):
+        st = os.stat(p)
+        bins[os.path.abspath(p)] = [st.st_size, st.st_mtime_ns]
+    return json.loads(json.dumps(dict(row=row, setting=s, seed=seed, input=text, binaries=bins)))
+
+
+def stamp_change(d, stamp):
+    """Why a row folder's run is not of this stamp (None if it is, or if there is no folder)."""
+    if not os.path.isdir(d):
+        return None
+    path = os.path.join(d, "stamp.json")
+    if not os.path.exists(path):
+        return "it has no stamp.json (an older runner's run)"
+    with open(path) as f:
+        old = json.load(f)
+    why = [k for k in ("row", "setting", "seed") if old.get(k) != stamp[k]]
+    if old.get("input") != stamp["input"]:
+        why.append("the LAMMPS input")
+    for p, v in stamp["binaries"].items():
+        if old.get("binaries", {}).get(p) != v:
+            why.append(f"{os.path.basename(p)} (size or modification time)")
+    return ", ".join(why) + " changed" if why else None
+
+
+def check_stamp(row, s, a, seed, d, on_change="note"):
+    """Start the row folder d over ("fresh") or print a note ("note") when its run is of another
+    scene or binary; returns the reason or None."""
+    why = stamp_change(d, run_stamp(row, s, a, seed))
+    if why and on_change == "fresh":
+        print(f"  {row_name(row)}: {d} is of another run ({why}): starting over", flush=True)
+        shutil.rmtree(d)
+    elif why:
+        print(f"  {row_name(row)}: note: {d} was run before {why}; kept (remove the folder to start over)",
+              flush=True)
+    return why
+
+
+def run_row(row, s, a, progress, seed=1, g21=0, on_change="note"):
+    """Compute one row (or pick up its result); returns its result dict. A row folder from
+    another scene or binary (stamp_change) is started over with on_change "fresh" (make demo),
+    and kept with a note with "note" (the table runner: a long row is not thrown away)."""
     name = row_name(row)
     d = os.path.join(a.out, f"{name}_{a.setting}")
     done = os.path.join(d, "result.json")
+    check_stamp(row, s, a, seed, d, on_change)
     if os.path.exists(done):
         with open(done) as f:
             return json.load(f)
@@ -494,6 +552,10 @@ def setting_of(a):
     for k in ("strains", "skip", "nps"):
         if getattr(a, k) is not None:
             s[k] = getattr(a, k)
+    if s["nps"] < 2:
+        # (the diffusion tensor is the NPs', with the mean over them removed: it needs two)
+        raise SystemExit(f"blood_table: --nps must be at least 2: the row measures the nanoparticles' "
+                         f"diffusion (got {s['nps']})")
     if not 0 <= s["skip"] < s["strains"]:
         raise SystemExit(f"blood_table: --skip must be in [0, strains) (got {s['skip']:g}, strains {s['strains']:g})")
     return s
