@@ -14,7 +14,8 @@ law of in.blood_shear the scene has run 40 strains on two packings, with the cos
 stopped after 6.7-12.6, doc/blood_scene.rst) and fits lags of under one strain: a
 short-time tensor, not the paper's long-time one (doc/blood_scene.rst says by how much they
 differ). Rerunning continues an interrupted run and reprints a finished one (--fresh starts
-over).
+over); a run of another scene (row, setting, seed, in.blood_shear) or binary (lmp, rbc_mesh:
+size and modification time, in the row folder's stamp.json) is started over, saying why.
 
   run.py [--lmp build/lmp] [--np 2] [--gdot 1000] [--phi 0.3] [--strains 10] [--skip 2]
          [--nps 1000] [--out build/blood_demo] [--fresh]"""
@@ -61,6 +62,7 @@ if a.fresh and os.path.isdir(d):
 for p in (a.lmp, a.rbc_mesh):
     if not os.path.exists(p):
         sys.exit(f"blood_shear: {p} not found (make build)")
+bt.check_stamp(row, s, ta, 1, d, on_change="fresh")      # another scene or binary: start over
 scene = bt.prepare(row, s, d, ta, 1)          # mesh and packing (kept in the run folder)
 X, topo = bpk.read_molecule(os.path.join(d, "rbc.mol"))
 plan = bt.plan_row(row, s, a.np, v_cell=bpk.mesh_volume(X - X.mean(axis=0), topo["angles"][:, 1:]), vertices=len(X))
@@ -69,7 +71,7 @@ print(f"packed {plan['n_cells']} cells at phi = {scene['phi_packed']:.6f} and {s
       f"{scene['prepare_seconds']:.1f} s", flush=True)
 steps_g21 = max(1, round(a.g21_strain * plan["steps_per_strain"]))
 try:
-    r = bt.run_row(row, s, ta, bt.Progress(0.0), seed=1, g21=steps_g21)
+    r = bt.run_row(row, s, ta, bt.Progress(0.0), seed=1, g21=steps_g21, on_change="fresh")
 except bt.RowError as e:
     sys.exit(f"blood_shear: {e}")
 

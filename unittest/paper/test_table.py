@@ -138,4 +138,17 @@ if os.path.exists(ref):
 # bad rows name the argument
 p = subprocess.run(cmd(A, ["--row", "1000,0.7"]), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 c.check("bad --row is refused, naming it", p.returncode != 0 and "--row" in p.stdout, p.stdout[-200:])
+for n in ("0", "1"):
+    p = subprocess.run(cmd(os.path.join(a.workdir, "N"), ["--row", "1000,0.1", "--setting", "tiny", "--nps", n]),
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    c.check(f"--nps {n} is refused with one line naming it (no traceback)", p.returncode != 0
+            and "--nps must be at least 2" in p.stdout and "Traceback" not in p.stdout, p.stdout[-300:])
+
+# a finished row run by another binary: the table runner keeps it and says so (stamp.json)
+lmp2 = os.path.join(a.workdir, "lmp_copy")
+shutil.copy2(a.lmp, lmp2)
+p = subprocess.run(cmd(B, ROW0) + ["--lmp", lmp2], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+c.check("another binary: the finished row is kept, with a note naming the binary",
+        p.returncode == 0 and "note:" in p.stdout and "lmp_copy" in p.stdout
+        and len([f for f in os.listdir(rowdir) if f.startswith("log.")]) == logs, p.stdout[-400:])
 _c.finish()
