@@ -95,9 +95,10 @@ def fit(r, strains, skip, blocks, tol, hi_frac):
 
 
 def label_of(r, labels):
-    name = os.path.basename(os.path.normpath(r["dir"]))
-    if name in labels:
-        return labels[name]
+    path = os.path.normpath(r["dir"])
+    for key, lab in labels.items():
+        if os.path.normpath(key) in (path, os.path.basename(path)):
+            return lab
     s = r["setting"]
     extra = [f"{k} {s[k]}" for k in ("drag", "stencil", "law") if k in s and s[k] not in ("none", 2, "tan")]
     if s.get("re_p") != bt.SETTINGS["reduced"]["re_p"]:
@@ -187,48 +188,56 @@ def accuracy_figure(entries, path):
 
 
 def scaling(results):
-    """The paper's scaling checks from the rows' longest fits: lines of text."""
-    best = {}
+    """The paper's scaling checks, each pair of rows compared at the longest truncation both have
+    (the same strains, so the same fitted lag windows): lines of text."""
+    runs = {}
     for e in results:
-        key = (e["row"]["gdot"], e["row"]["phi"], e["label"])
-        if key not in best or e["strains"] > best[key]["strains"]:
-            best[key] = e
+        runs.setdefault((e["row"]["gdot"], e["row"]["phi"], e["label"]), {})[round(e["strains"], 3)] = e
+    names = [q for q, _, _ in PAIRS]
+
+    def common(k1, k2):
+        both = set(runs[k1]) & set(runs[k2])
+        return (runs[k1][max(both)], runs[k2][max(both)], max(both)) if both else None
+
     out = []
-    j_yy = [q for q, _, _ in PAIRS].index("yy")
-    keys = sorted(best)
-    for (g1, p1, l1) in keys:
-        for (g2, p2, l2) in keys:
-            if p1 == p2 and l1 == l2 and g2 > g1:
-                a, b = best[(g1, p1, l1)], best[(g2, p2, l2)]
-                ra = b["D"][j_yy] / a["D"][j_yy]
-                ea = ra * math.hypot(a["err"][j_yy] / a["D"][j_yy], b["err"][j_yy] / b["D"][j_yy])
-                ex = math.log(ra) / math.log(g2 / g1)
-                eex = ea / ra / math.log(g2 / g1)
-                pa, pb = a["paper"], b["paper"]
-                pex = math.log(pb[1] / pa[1]) / math.log(g2 / g1) if pa and pb else float("nan")
-                out.append(f"D_yy({g2:g}/s) / D_yy({g1:g}/s) at phi {p1:g} ({l1}): {ra:.2f} +- {ea:.2f}, exponent "
-                           f"{ex:.2f} +- {eex:.2f} (the paper's scaling 0.7-0.8; its own table's rows give {pex:.2f})")
-    for (g, p, l) in keys:
-        e = best[(g, p, l)]
+    keys = sorted(runs)
+
+    def pairs(match):
+        for k1 in keys:
+            for k2 in keys:
+                pair = common(k1, k2) if match(k1, k2) else None
+                if pair:
+                    yield k1, k2, pair
+
+    j = names.index("yy")
+    for (g1, p1, l1), (g2, p2, l2), (a, b, S) in pairs(lambda k1, k2: k1[1] == k2[1] and k2[0] > k1[0]):
+        ra = b["D"][j] / a["D"][j]
+        ea = ra * math.hypot(a["err"][j] / a["D"][j], b["err"][j] / b["D"][j])
+        lg = math.log(g2 / g1)
+        pex = math.log(b["paper"][1] / a["paper"][1]) / lg if a["paper"] and b["paper"] else float("nan")
+        lab = l1 if l1 == l2 else f"{l2} / {l1}"
+        out.append(f"D_yy({g2:g}/s) / D_yy({g1:g}/s) at phi {p1:g} ({lab}, first {S:g} strains): {ra:.2f} +- {ea:.2f}, "
+                   f"exponent {math.log(ra) / lg:.2f} +- {ea / ra / lg:.2f} (the paper's scaling 0.7-0.8; its own "
+                   f"table's rows give {pex:.2f})")
+    jx = names.index("xy")
+    for k in keys:
+        e = runs[k][max(runs[k])]
         pj = e["paper"]
-        jx = [q for q, _, _ in PAIRS].index("xy")
-        out.append(f"D_xy at {g:g}/s, phi {p:g} ({l}): {e['D'][jx]:+.2f} +- {e['err'][jx]:.2f}"
-                   + (f" (paper {pj[3]:+.1f}); D_xy / D_yy {e['D'][jx] / e['D'][j_yy]:+.2f} (paper "
-                      f"{pj[3] / pj[1]:+.2f})" if pj else ""))
-    for (g, p1, l1) in keys:
-        for (g2, p2, l2) in keys:
-            if g2 == g and l1 == l2 and p2 > p1:
-                a, b = best[(g, p1, l1)], best[(g2, p2, l2)]
-                for c in ("xx", "yy", "zz"):
-                    q = [q for q, _, _ in PAIRS].index(c)
-                    # linear in phi through D(0) = D_B: (D(phi) - 1) / phi the same at both phi
-                    sa, sb = (a["D"][q] - 1) / p1, (b["D"][q] - 1) / p2
-                    err = math.hypot(a["err"][q] / p1, b["err"][q] / p2)
-                    j = COMPS.index(c)
-                    ps = ((a["paper"][j] - 1) / p1, (b["paper"][j] - 1) / p2) if a["paper"] and b["paper"] else None
-                    out.append(f"(D_{c} - 1) / phi at {g:g}/s ({l1}): {sa:.1f} (phi {p1:g}) and {sb:.1f} (phi {p2:g}), "
-                               f"difference {sb - sa:+.1f} +- {err:.1f} (linear: 0)"
-                               + (f"; paper {ps[0]:.1f} and {ps[1]:.1f}" if ps else ""))
+        out.append(f"D_xy at {k[0]:g}/s, phi {k[1]:g} ({k[2]}, {e['strains']:g} strains): {e['D'][jx]:+.2f} +- "
+                   f"{e['err'][jx]:.2f}" + (f" (paper {pj[3]:+.1f}); D_xy / D_yy {e['D'][jx] / e['D'][j]:+.2f} (paper "
+                                            f"{pj[3] / pj[1]:+.2f})" if pj else ""))
+    for (g1, p1, l1), (g2, p2, l2), (a, b, S) in pairs(lambda k1, k2: k1[0] == k2[0] and k2[1] > k1[1]):
+        lab = l1 if l1 == l2 else f"{l1} / {l2}"
+        for c in ("xx", "yy", "zz"):
+            q = names.index(c)
+            # linear in phi through D(0) = D_B: (D(phi) - 1) / phi the same at both phi
+            sa, sb = (a["D"][q] - 1) / p1, (b["D"][q] - 1) / p2
+            err = math.hypot(a["err"][q] / p1, b["err"][q] / p2)
+            i = COMPS.index(c)
+            ps = ((a["paper"][i] - 1) / p1, (b["paper"][i] - 1) / p2) if a["paper"] and b["paper"] else None
+            out.append(f"(D_{c} - 1) / phi at {g1:g}/s ({lab}, first {S:g} strains): {sa:.1f} (phi {p1:g}) and "
+                       f"{sb:.1f} (phi {p2:g}), difference {sb - sa:+.1f} +- {err:.1f} (linear: 0)"
+                       + (f"; paper {ps[0]:.1f} and {ps[1]:.1f}" if ps else ""))
     return out
 
 
@@ -243,7 +252,8 @@ def main(argv=None):
     ap.add_argument("--strains", type=float, nargs="*", default=[20, 40, 60, 100],
                     help="truncations: the first S strains of each run (those it has)")
     ap.add_argument("--out", default=".")
-    ap.add_argument("--label", action="append", default=[], help="FOLDER=LABEL for the chart and CSV")
+    ap.add_argument("--label", action="append", default=[],
+                    help="FOLDER=LABEL for the chart and CSV (the row folder's path or name)")
     a = ap.parse_args(argv)
     labels = dict(s.split("=", 1) for s in a.label)
     os.makedirs(a.out, exist_ok=True)
@@ -266,7 +276,8 @@ def main(argv=None):
             last = f
         if last is not None:
             base = os.path.basename(os.path.normpath(d))
-            msd_figure(r, last, a.skip, os.path.join(a.out, f"msd_{base}.png"))
+            tag = "" if label == "reduced" else "_" + "".join(ch if ch.isalnum() else "_" for ch in label)
+            msd_figure(r, last, a.skip, os.path.join(a.out, f"msd_{base}{tag}.png"))
         print(f"{name} ({label}): {have:.1f} strains in the dump, CPU {r['cpu_s_per_step'] * 1e3:.1f} ms per step "
               f"over {r['timed_steps']} timed steps ({r['core_s_per_step'] * 1e3:.1f} ms of loop)")
     hdr = (["row", "variant", "strains", "skip", "cpu_core_hours"] + [f"D{c}" for c, _, _ in PAIRS]
