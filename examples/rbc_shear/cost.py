@@ -9,10 +9,14 @@ membrane forces every step, K = 1); the box is the same in um for every lattice 
 16 x 12.8 um, run.py's 24 x 20 x 16 nodes at 0.8). The reference is the finest run: dx = 0.4 um
 (R0 = 9.8 dx), 642 vertices (edges about 1.3 dx), stencil 4.
 
-  cost.py                    every variant (about 20 CPU minutes on a free core), then the
-                             figure and rbc_cost.csv
+  cost.py                    every variant, 20 strains each, rates read after 6 (about 10 CPU
+                             minutes on a free core), then rbc_cost.csv and the figure
   cost.py --only dx0.5 k10   some of them (names as in VARIANTS)
+  cost.py --strains 60 --transient 20 --csv rbc_cost_s60.csv --png /tmp/rbc_cost_s60.png
+                             the longer study (the frequency drifts over the first tens of
+                             strains: doc/cells_validation.rst)
   cost.py --plot-only        redraw doc/img/rbc_cost.png from rbc_cost.csv
+  cost.py --reanalyse        read the runs in --scratch again (no LAMMPS)
 """
 import argparse
 import csv
@@ -68,6 +72,8 @@ def one(a, name):
     mol = rbc.make_mesh(a.rbc_mesh, a.scratch, nv=c["nv"])
     work = os.path.join(a.scratch, f"cost_{name}_s{a.strains:g}")
     try:
+        if a.reanalyse and any(l.startswith("ERROR") for l in open(os.path.join(work, "log.rbc"))):
+            raise RuntimeError("stopped")    # a stopped run reads as stopped, as when it ran
         r = rbc.load(work) if a.reanalyse else rbc.run(a.lmp, work, mol, p, theta0=THETA0, lam=LAM,
                                                         stencil=c["stencil"], ibm_every=c["K"])
         an = rbc.analyse(r, p, skip=min(a.transient / a.strains, 0.9))
@@ -145,18 +151,22 @@ def plot():
 
 
 def main():
+    global CSV, PNG
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--lmp", default=os.path.join(rbc.ROOT, "build", "lmp"))
     ap.add_argument("--rbc-mesh", default=os.path.join(rbc.ROOT, "build", "rbc_mesh"))
     ap.add_argument("--scratch", default=os.path.join(rbc.ROOT, "build", "rbc_shear"))
-    ap.add_argument("--strains", type=float, default=60.0)
-    ap.add_argument("--transient", type=float, default=20.0,
-                    help="strains dropped before the rates are read (default 20: the rest, 40 strains, is two "
-                         "swinging periods at f/gdot = 0.025)")
+    ap.add_argument("--strains", type=float, default=20.0)
+    ap.add_argument("--transient", type=float, default=6.0,
+                    help="strains dropped before the rates are read (default 6, as run.py's sweep drops 30%%; "
+                         "--strains 60 --transient 20 --csv rbc_cost_s60.csv: the longer study)")
     ap.add_argument("--only", nargs="+", choices=sorted(VARIANTS))
+    ap.add_argument("--csv", default=None, help="the table written (and read by --plot-only; default rbc_cost.csv)")
+    ap.add_argument("--png", default=None, help="the figure (default doc/img/rbc_cost.png)")
     ap.add_argument("--plot-only", action="store_true")
     ap.add_argument("--reanalyse", action="store_true", help="read the runs in --scratch again, do not rerun")
     a = ap.parse_args()
+    CSV, PNG = a.csv or CSV, a.png or PNG
     if a.plot_only:
         plot()
         return
