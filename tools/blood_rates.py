@@ -32,7 +32,7 @@ from bloodlb import launch, lammps_cmd  # noqa: E402
 
 # each variant drops what the one before kept: (name, line patterns dropped, style swaps)
 CHAIN = [("full", [], False), ("-morse", [r"^fix\s+wall\b"], False),
-         ("-contact", [r"^fix\s+touch\b"], False), ("-np", [r"^fix\s+np\b"], False),
+         ("-contact", [r"^fix\s+touch\b", r"^if\s.*\"fix\s+touch\b", r"^\s+else\s+\"fix\s+touch\b"], False), ("-np", [r"^fix\s+np\b"], False),
          ("-membrane", [r"^fix\s+shape\b", r"^fix_modify\s+shape\b"], True),
          ("-ibm", [r"^fix\s+ibm\b", r"^compute\s+rbc\b"], True)]
 ZERO = {"bond_style": "bond_style      zero", "bond_coeff": "bond_coeff      *",

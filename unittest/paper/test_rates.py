@@ -45,4 +45,16 @@ got = {seen[0][i + 1]: seen[0][i + 2] for i in range(len(seen[0]) - 2) if seen[0
 c.check(got.get("stencil") == "4" and got.get("lam") == "3.0" and got.get("lam_every") == "2"
         and got.get("crange") == "1.0" and got.get("law") == "cos" and got.get("drag") == "auto",
         f"the setting's optional keys reach LAMMPS: {[(k, got.get(k)) for k in ('stencil', 'lam', 'lam_every', 'crange', 'law', 'drag')]}")
+# each variant's input lacks the fixes the chain has dropped by then and keeps the others (the
+# contact fix is defined inside an if/else of in.blood_shear: a pattern on "fix touch" alone missed it)
+FIXES = {"-morse": "wall", "-contact": "touch", "-np": "np", "-membrane": "shape", "-ibm": "ibm"}
+src = os.path.join(bloodlb.TOP, "examples", "blood_shear", "in.blood_shear")
+for k, (name, _, _) in enumerate(br.CHAIN):
+    dst = os.path.join(a.workdir, f"in.variant{k}")
+    br.variant_input(src, dst, k)
+    text = open(dst).read()
+    dropped = {FIXES[n] for n, _, _ in br.CHAIN[1:k + 1]}
+    bad = [f for f in FIXES.values() if (('fix ' + f + ' ') in text or ('fix             ' + f + ' ') in text) == (f in dropped)]
+    c.check(not bad and text.count(" else ") == open(src).read().count(" else ") - (1 if "touch" in dropped else 0),
+            f"variant {name}: drops {sorted(dropped) or 'nothing'}, keeps the rest ({bad or 'as expected'})")
 c.finish()
