@@ -5,8 +5,11 @@ The scene is the paper's phi = 0.4 box: 128 x 128 x 80 nodes at dx = 1/3 um (1.3
 micro, plasma 1.2 cP), and 208 biconcave cells of 613 spread vertices (rbc_mesh --mesh spread
 --nv 613: 127,504 vertices, haematocrit 208 V_cell / V_box = 0.40). No packer is used: the cells
 sit at rest shape on a regular 5 x 5 x 9 lattice of slots (disc axes along z, 225 slots, the
-first 208 filled), which at this volume fraction leaves gaps of about 1 dx between the stacked
-discs, so the contact fix has pairs within range from the first step. The box is sheared
+first 208 filled), which at this volume fraction leaves gaps of 0.40 um (1.2 dx) between the
+stacked discs, so the contact fix's candidate lists are full from the first step (no pair is
+within range at step 0). The discs are placed with rotate 0 0 0 1: without it create_atoms turns
+each molecule at random with the seed plus the rank that creates it, a different scene (other
+contacts, vertices inside other cells) on every processor grid. The box is sheared
 (fix deform xy erate, remap v) as in production, and as fast per step as examples/blood_shear
 (its vertices move up to gdot Ly dt / 2 = EDGE_STEP um a step, the fluid starts from the Couette
 profile) with the same neighbor skin, so LAMMPS re-neighbours every few steps in the timed window
@@ -121,7 +124,7 @@ def cells_input(variant, steps, ranks, mol, slots):
              f"neighbor {SKIN} bin", "neigh_modify every 1 delay 0 check yes binsize 1.0"]
     if variant != "fluid":
         lines.append(f"molecule rbc {mol}")
-        lines += [f"create_atoms 0 single {x!r} {y!r} {z!r} mol rbc 4321 remap yes units box"
+        lines += [f"create_atoms 0 single {x!r} {y!r} {z!r} mol rbc 4321 rotate 0 0 0 1 remap yes units box"
                   for x, y, z in slots]
         p = MEMBRANE
         if variant == "ibm":
@@ -159,7 +162,7 @@ def styles_input(term, steps, mol, slots):
              "mass 1 1.0", f"comm_modify cutoff {GHOST}",
              "neighbor 0.3 bin", "neigh_modify every 1 delay 0 check yes binsize 1.0",
              f"molecule rbc {mol}"]
-    lines += [f"create_atoms 0 single {x!r} {y!r} {z!r} mol rbc 4321 remap yes units box"
+    lines += [f"create_atoms 0 single {x!r} {y!r} {z!r} mol rbc 4321 rotate 0 0 0 1 remap yes units box"
               for x, y, z in slots]
     lines += (["bond_style wlc/pow", f"bond_coeff 1 mu0 {p['mu0']} temp {p['temp']} x0 {p['x0']} m {p['m']}"]
               if term == "bond" else ["bond_style zero", "bond_coeff *"])
