@@ -253,10 +253,7 @@ void FixBloodlbCell::post_force(int vflag)
     const double A = mb::triangle_area(p[0], p[1], p[2]);
     loc[2 * t.cell] += A;
     loc[2 * t.cell + 1] += mb::triangle_volume(p[0], p[1], p[2]);
-    if (fused_) {    // mb::local_area's energy
-      const double dA = A - la_[2 * k + 1];
-      el += 0.5 * la_[2 * k] * dA * dA / la_[2 * k + 1];
-    }
+    if (fused_) el += mb::local_area_energy(la_[2 * k], la_[2 * k + 1], A);
   }
   loc.back() = el;
   MPI_Allreduce(loc.data(), tot.data(), (int) loc.size(), MPI_DOUBLE, MPI_SUM, world);
@@ -308,7 +305,7 @@ void FixBloodlbCell::post_force(int vflag)
     // one normal for both terms; fused: + k_d (A - A0) / A0 of the triangle's own term
     // (mb::local_area's force), A = |n| / 2 as in the sums above
     const double nn = mb::triangle_normal(p[0], p[1], p[2], n);
-    const double local = fused_ ? la_[2 * k] * (0.5 * nn - la_[2 * k + 1]) / la_[2 * k + 1] : 0.0;
+    const double local = fused_ ? mb::local_area_dU_dA(la_[2 * k], la_[2 * k + 1], 0.5 * nn) : 0.0;
     mb::area_volume_forces_n(coeff[t.cell], local, n, nn, p[0], p[1], p[2], fv[0], fv[1], fv[2]);
     const int v[3] = {t.a, t.b, t.c};
     for (int n = 0; n < 3; n++)

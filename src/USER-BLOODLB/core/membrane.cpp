@@ -116,14 +116,13 @@ double local_area(double k_d, double A0, const double x1[3], const double x2[3],
                   const double x3[3], double f1[3], double f2[3], double f3[3])
 {
   const double A = triangle_area_gradient(x1, x2, x3, f1, f2, f3);
-  const double dA = A - A0;
-  const double s = -k_d * dA / A0;
+  const double s = -local_area_dU_dA(k_d, A0, A);
   for (int d = 0; d < 3; ++d) {
     f1[d] *= s;
     f2[d] *= s;
     f3[d] *= s;
   }
-  return 0.5 * k_d * dA * dA / A0;
+  return local_area_energy(k_d, A0, A);
 }
 
 // ---------------------------------------------------------------------------------------------

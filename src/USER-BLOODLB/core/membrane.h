@@ -93,7 +93,14 @@ double triangle_volume(const double x1[3], const double x2[3], const double x3[3
 void triangle_volume_gradient(const double x1[3], const double x2[3], const double x3[3],
                               double g1[3], double g2[3], double g3[3]);
 
-// Local area: U = k_d (A - A0)^2 / (2 A0) for one triangle; forces on its vertices.
+// Local area: U = k_d (A - A0)^2 / (2 A0) for one triangle at area A, and its dU/dA.
+inline double local_area_energy(double k_d, double A0, double A)
+{
+  const double dA = A - A0;
+  return 0.5 * k_d * dA * dA / A0;
+}
+inline double local_area_dU_dA(double k_d, double A0, double A) { return k_d * (A - A0) / A0; }
+// The same term's energy and forces on the triangle's vertices.
 double local_area(double k_d, double A0, const double x1[3], const double x2[3],
                   const double x3[3], double f1[3], double f2[3], double f3[3]);
 
